@@ -1,0 +1,90 @@
+cmake_minimum_required(VERSION 3.25)
+project(mrpp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MRPP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MRPP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MRPP_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings are private to our own targets: consumers of mrpp::core do not inherit them.
+add_library(mrpp_warnings INTERFACE)
+target_compile_options(mrpp_warnings INTERFACE -Wall -Wextra -Wpedantic)
+add_library(mrpp_sanitize INTERFACE)
+if(MRPP_SANITIZE)
+  target_compile_options(mrpp_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                 -fno-sanitize-recover=undefined)
+  target_link_options(mrpp_sanitize INTERFACE -fsanitize=address,undefined)
+endif()
+
+# The replay viewer's page is kept as plain HTML/JS and embedded into the library at build time.
+set(MRPP_VIEWER_TEMPLATE ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer/replay_template.html)
+set(MRPP_VIEWER_EMBED ${CMAKE_CURRENT_BINARY_DIR}/generated/replay_template.cpp)
+add_custom_command(
+  OUTPUT ${MRPP_VIEWER_EMBED}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${MRPP_VIEWER_TEMPLATE} -DOUTPUT=${MRPP_VIEWER_EMBED}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${MRPP_VIEWER_TEMPLATE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding the replay viewer page")
+
+file(GLOB_RECURSE MRPP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(mrpp_core ${MRPP_CORE_SOURCES} ${MRPP_VIEWER_EMBED})
+add_library(mrpp::core ALIAS mrpp_core)
+target_include_directories(mrpp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mrpp_core PUBLIC yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
+                                PRIVATE mrpp_warnings mrpp_sanitize)
+target_link_options(mrpp_core PUBLIC $<$<BOOL:${MRPP_SANITIZE}>:-fsanitize=address,undefined>)
+target_compile_definitions(mrpp_core PRIVATE MRPP_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+
+file(GLOB MRPP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/mrpp/*.cpp)
+add_executable(mrpp ${MRPP_APP_SOURCES})
+target_link_libraries(mrpp PRIVATE mrpp::core CLI11::CLI11 mrpp_warnings mrpp_sanitize)
+
+if(MRPP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # One test binary per area: tests/<area>/test_*.cpp -> test_<area>.
+  file(GLOB MRPP_TEST_AREAS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/tests/*)
+  foreach(area_dir ${MRPP_TEST_AREAS})
+    if(IS_DIRECTORY ${area_dir})
+      get_filename_component(area ${area_dir} NAME)
+      file(GLOB area_sources CONFIGURE_DEPENDS ${area_dir}/test_*.cpp)
+      if(area_sources)
+        add_executable(test_${area} ${area_sources})
+        target_link_libraries(test_${area} PRIVATE mrpp::core GTest::gtest GTest::gtest_main
+                                                   mrpp_warnings mrpp_sanitize)
+        target_include_directories(test_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+        target_compile_definitions(test_${area} PRIVATE
+          MRPP_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+          MRPP_BINARY="$<TARGET_FILE:mrpp>")
+        add_dependencies(test_${area} mrpp)
+        gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+      endif()
+    endif()
+  endforeach()
+endif()
+
+if(MRPP_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB MRPP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_*.cpp)
+  foreach(src ${MRPP_BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE mrpp::core benchmark::benchmark mrpp_warnings)
+    target_compile_definitions(${name} PRIVATE MRPP_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  endforeach()
+endif()

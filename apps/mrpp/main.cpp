@@ -1,0 +1,38 @@
+// mrpp: multi-robot route planning on farm topological maps.
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "mrpp/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"mrpp: multi-robot route planning on the topological maps of farms"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "mrpp 0.1.0");
+  mrpp::cli::add_map_command(app);
+  mrpp::cli::add_route_command(app);
+  mrpp::cli::add_simulate_command(app);
+  mrpp::cli::add_planners_command(app);
+  mrpp::cli::add_aggregate_command(app);
+  mrpp::cli::add_view_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line, exit 2, as for every other bad input.
+    std::fprintf(stderr, "mrpp: %s\n", e.what());
+    return 2;
+  } catch (const mrpp::Error& e) {
+    std::fprintf(stderr, "mrpp: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mrpp: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

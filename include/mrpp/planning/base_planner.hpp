@@ -1,0 +1,80 @@
+#pragma once
+// The paper's BasePlanner (Section III-A): behaviour shared by every planner, written once.
+//  - GetGroups (Algorithm 1): new active, active, inactive;
+//  - RouteForActive (Algorithm 2) over a per-robot filtered map: the robot's permissible
+//    sub-graph minus a blocking set, without copying the map;
+//  - AllowRouting (Algorithm 3);
+//  - GetPriorities (Algorithm 4) with its five heuristics.
+// Departures from the paper, all documented in docs/planners.md:
+//  - Groups: a robot is "new active" until it has been given a non-empty path for its current
+//    task (so a robot that found no route stays new and keeps trying, as the paper's passive
+//    robots do), "active" afterwards, "inactive" when it has no goal or stands on it.
+//  - closest_first scores the robot's current empty-map distance to its goal (the paper's
+//    |optimal_route|, refreshed as the robot moves); ties everywhere are broken by name.
+//  - distance_to_node / time_to_node add what is left of the edge a moving robot is on.
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "mrpp/planning/planner.hpp"
+#include "mrpp/routing/node_set.hpp"
+#include "mrpp/routing/route_search.hpp"
+
+namespace mrpp::planning {
+
+enum class Heuristic { kName, kTaskStartTime, kClosestFirst, kDistanceToNode, kTimeToNode };
+
+struct Groups {
+  std::vector<RobotId> new_active;  ///< 𝒩: has a goal, has not been given a path for it yet
+  std::vector<RobotId> active;      ///< 𝒞: executing a path towards its goal
+  std::vector<RobotId> inactive;    ///< ℐ: no goal, or standing on it
+};
+
+class BasePlanner : public Planner {
+ protected:
+  /// Call first in plan(): sizes the buffers for this map and fleet and records who holds what.
+  void begin_instance(const PlanningContext& ctx);
+
+  Groups get_groups(const PlanningContext& ctx) const;
+
+  /// Algorithm 3: a goal, not already there, both nodes on the map.
+  bool allow_routing(const RobotView& r) const;
+
+  /// Algorithm 2: the robot's route from `at` to `goal` over its permissible sub-graph, avoiding
+  /// `blocked` (null: the empty map). nullopt when routing is not allowed or there is no route.
+  std::optional<routing::Route> route_for_active(const RobotView& r,
+                                                 const routing::NodeSet* blocked);
+
+  /// The nodes held by robots other than `self` (at rest: its node; on an edge: both ends),
+  /// plus the extra nodes given. The set stays valid until the next call.
+  const routing::NodeSet& held_by_others(RobotId self, std::span<const NodeId> extra = {});
+
+  /// Robot holding node n (kNoRobot if free). With colliding planners, any one of them.
+  RobotId holder(NodeId n) const { return holder_[n]; }
+
+  /// Algorithm 4: `robots` ordered highest priority first. `routes` (indexed by RobotId, may hold
+  /// empty routes) and `target` are needed for kDistanceToNode and kTimeToNode.
+  std::vector<RobotId> get_priorities(std::span<const RobotId> robots, Heuristic h,
+                                      const std::vector<std::vector<NodeId>>* routes = nullptr,
+                                      NodeId target = kNoNode);
+
+  /// Empty-map distance (m) from the robot's `at` to its goal, cached per instance.
+  double distance_to_goal(const RobotView& r);
+
+  const PlanningContext& ctx() const { return *ctx_; }
+  const map::Map& map() const { return *ctx_->map; }
+  routing::RouteSearch& search() { return *search_; }
+
+ private:
+  const PlanningContext* ctx_ = nullptr;
+  const map::Map* sized_for_ = nullptr;
+  std::optional<routing::RouteSearch> search_;
+  std::vector<RobotId> holder_;
+  std::vector<NodeId> held_list_;
+  routing::NodeSet held_;
+  std::vector<double> goal_distance_;  // NaN until computed this instance
+  std::vector<std::size_t> name_rank_;
+};
+
+}  // namespace mrpp::planning

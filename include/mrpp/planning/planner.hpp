@@ -1,0 +1,131 @@
+#pragma once
+// The one planner interface every planner implements (paper Section III: "a modular ... framework
+// on which different MRPP algorithms with standardised interfaces can be easily tested").
+// The simulator calls plan() at every planning instance; a planner returns, for each robot, the
+// nodes it may drive now (its route, or for the Fragment Planners its first fragment).
+
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mrpp/map/map.hpp"
+#include "mrpp/routing/permissions.hpp"
+
+namespace mrpp::planning {
+
+/// What a planner sees of one robot at a planning instance.
+struct RobotView {
+  RobotId id = kNoRobot;
+  const std::string* name = nullptr;
+  const routing::RobotProfile* profile = nullptr;
+  const routing::EdgePermissions* permissions = nullptr;
+  /// The node the robot plans from: where it stands, or the end node of the edge it is on.
+  NodeId at = kNoNode;
+  /// While on an edge: the node it left, which it still holds until it arrives. kNoNode at rest.
+  NodeId leaving = kNoNode;
+  /// Metres and seconds still to go on the current edge (0 at rest).
+  double remaining_length = 0.0, remaining_time = 0.0;
+  NodeId goal = kNoNode;          ///< current goal (kNoNode: none)
+  double task_start_time = 0.0;   ///< s, when the current task was given
+  double optimal_length = 0.0;    ///< m, empty-map shortest route of the current task
+  bool planned_for_task = false;  ///< has been given a non-empty fragment since its task began
+  /// Since when the robot has stood still with a goal it has not reached (s); equals the
+  /// planning time when it is moving or was given a path at the last instance.
+  double idle_since = 0.0;
+
+  bool moving() const { return leaving != kNoNode; }
+  double speed() const { return profile->speed; }
+};
+
+/// One planning instance.
+struct PlanningContext {
+  const map::Map* map = nullptr;
+  double time = 0.0;                  ///< s, simulated
+  std::span<const RobotView> robots;  ///< indexed by RobotId
+};
+
+/// A deadlock the planner detected (and, where `resolved`, moved a robot aside for).
+struct DeadlockReport {
+  std::string kind;  ///< "cycle" (wait-for cycle) or "stall" (no progress for too long)
+  std::vector<RobotId> robots;
+};
+
+/// What a planning instance decides.
+struct Plan {
+  /// Per robot: the nodes it may drive now, starting with RobotView::at. Fewer than two nodes:
+  /// it waits where it is (a moving robot stops at the end of its edge).
+  std::vector<std::vector<NodeId>> paths;
+  /// Optional, for the trace and viewer: the critical points of this instance.
+  std::vector<NodeId> critical;
+  /// Deadlocks detected at this instance, and robots sent aside (robot -> side node).
+  std::vector<DeadlockReport> deadlocks;
+  std::vector<std::pair<RobotId, NodeId>> deferrals;
+};
+
+/// The planner contract. Planners keep state between instances (lifelong planning); reset()
+/// clears it. Planners never print and never parse arguments: parameters come through the
+/// registry by name.
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  /// Registry name, e.g. "fragment-space-time".
+  virtual std::string_view name() const = 0;
+  /// True only for planners that ignore other robots (Naive): the simulator then lets robots
+  /// pass through each other and counts collisions instead of treating them as bugs.
+  virtual bool allows_collisions() const { return false; }
+  /// Forget all state carried between instances. Settings are kept.
+  virtual void reset() {}
+  /// One planning instance. Must return one path per robot in ctx.robots.
+  virtual Plan plan(const PlanningContext& ctx) = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Parameters and the registry: every planner declares its parameters by name and type, so the
+// CLI and the experiments set every planner the same way.
+
+enum class ParamType { kInt, kDouble, kBool, kChoice };
+
+struct ParamSpec {
+  std::string name;
+  ParamType type = ParamType::kDouble;
+  std::string default_value;
+  std::string description;
+  std::vector<std::string> choices;  ///< for kChoice
+};
+
+/// Parameter values as given by a user (name -> text), checked against the specs.
+class ParamValues {
+ public:
+  ParamValues() = default;
+  ParamValues(std::span<const ParamSpec> specs, const std::map<std::string, std::string>& given,
+              std::string_view planner);
+  int get_int(const std::string& name) const;
+  double get_double(const std::string& name) const;
+  bool get_bool(const std::string& name) const;
+  const std::string& get_choice(const std::string& name) const;
+
+ private:
+  const std::string& raw(const std::string& name) const;
+  std::map<std::string, std::string> values_;
+};
+
+struct PlannerInfo {
+  std::string name;
+  std::string label;        ///< as in the paper's tables, e.g. "FP (space-time)"
+  std::string description;  ///< one line, with the paper reference
+  std::vector<ParamSpec> params;
+  std::unique_ptr<Planner> (*make)(const ParamValues&) = nullptr;
+};
+
+/// Every registered planner, in the paper's order.
+const std::vector<PlannerInfo>& planner_registry();
+/// The registry entry with that name; throws UnknownNameError listing the known names.
+const PlannerInfo& planner_info(std::string_view name);
+/// A new planner with its parameters checked; throws UnknownNameError / ConfigError.
+std::unique_ptr<Planner> make_planner(std::string_view name,
+                                      const std::map<std::string, std::string>& params = {});
+
+}  // namespace mrpp::planning

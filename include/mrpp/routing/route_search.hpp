@@ -1,0 +1,73 @@
+#pragma once
+// Single-robot route search on the topological map: A* with an admissible straight-line
+// heuristic, by distance or by travel time, over a robot's permissible sub-graph minus a set of
+// blocked nodes. Search state lives in the RouteSearch object, never in the map, so each thread
+// (or planner) owns one and many share a map.
+
+#include <limits>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "mrpp/map/map.hpp"
+#include "mrpp/routing/node_set.hpp"
+#include "mrpp/routing/permissions.hpp"
+
+namespace mrpp::routing {
+
+enum class CostMetric { kDistance, kTime };
+
+/// Traversal time of an edge for a robot: length / min(robot speed, edge max speed), seconds.
+inline double traversal_time(const map::Edge& e, double robot_speed) {
+  return e.length / std::min(robot_speed, e.max_speed);
+}
+
+struct SearchOptions {
+  CostMetric metric = CostMetric::kDistance;
+  double speed = 1.0;                           ///< robot speed (m/s), used for kTime and `time`
+  const EdgePermissions* permissions = nullptr;  ///< null: every edge allowed
+  const NodeSet* blocked = nullptr;              ///< nodes the route may not enter (start exempt)
+};
+
+struct Route {
+  std::vector<NodeId> nodes;  ///< start first, goal last
+  double length = 0.0;        ///< metres
+  double time = 0.0;          ///< seconds at SearchOptions::speed
+};
+
+class RouteSearch {
+ public:
+  explicit RouteSearch(const map::Map& m);
+
+  /// The cheapest route from start to goal, or nullopt when there is none. start == goal gives
+  /// the one-node route.
+  std::optional<Route> shortest(NodeId start, NodeId goal, const SearchOptions& options = {});
+
+  /// Number of nodes expanded by the last search (for benchmarks and tests).
+  std::size_t last_expanded() const { return expanded_; }
+
+ private:
+  const map::Map* map_;
+  std::vector<double> g_;
+  std::vector<NodeId> parent_;
+  std::vector<std::uint32_t> stamp_;  // g_/parent_ valid only where stamp_ == generation_
+  std::vector<std::uint32_t> closed_;
+  std::uint32_t generation_ = 0;
+  struct QueueItem {
+    double f, g;
+    NodeId node;
+  };
+  std::vector<QueueItem> heap_;
+  std::size_t expanded_ = 0;
+};
+
+/// Length (m) of `route` from its first node up to the first occurrence of `v`; infinity when
+/// `v` is not on the route (the paper's RoutePrefixDistance).
+double route_prefix_distance(const map::Map& m, std::span<const NodeId> route, NodeId v);
+/// Travel time (s) of the same prefix for a robot of nominal speed `speed`, using each edge's
+/// speed limit.
+double route_prefix_time(const map::Map& m, std::span<const NodeId> route, NodeId v, double speed);
+/// Length (m) of a whole node sequence (consecutive nodes must be joined by edges).
+double route_length(const map::Map& m, std::span<const NodeId> route);
+
+}  // namespace mrpp::routing

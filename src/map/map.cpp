@@ -1,0 +1,311 @@
+#include "mrpp/map/map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <unordered_set>
+
+#include "mrpp/core/error.hpp"
+#include "map/geometry.hpp"
+
+namespace mrpp::map {
+
+std::optional<NodeId> Map::find_node(std::string_view name) const {
+  auto it = by_name_.find(std::string(name));
+  if (it == by_name_.end()) return std::nullopt;
+  return it->second;
+}
+
+NodeId Map::node_id(std::string_view name) const {
+  if (auto id = find_node(name)) return *id;
+  throw UnknownNameError(fmt::format("map '{}': no node named '{}'", name_, name));
+}
+
+std::optional<EdgeId> Map::find_edge(NodeId from, NodeId to) const {
+  for (EdgeId e : out_edges(from)) {
+    if (edges_[e].to == to) return e;
+  }
+  return std::nullopt;
+}
+
+std::span<const EdgeId> Map::out_edges(NodeId n) const {
+  return {out_ids_.data() + out_begin_[n], out_ids_.data() + out_begin_[n + 1]};
+}
+std::span<const EdgeId> Map::in_edges(NodeId n) const {
+  return {in_ids_.data() + in_begin_[n], in_ids_.data() + in_begin_[n + 1]};
+}
+std::span<const NodeId> Map::neighbours(NodeId n) const {
+  return {nb_ids_.data() + nb_begin_[n], nb_ids_.data() + nb_begin_[n + 1]};
+}
+std::span<const EdgeId> Map::crossing_edges(EdgeId e) const {
+  return {cross_ids_.data() + cross_begin_[e], cross_ids_.data() + cross_begin_[e + 1]};
+}
+
+double Map::distance(NodeId a, NodeId b) const {
+  return std::hypot(nodes_[a].x - nodes_[b].x, nodes_[a].y - nodes_[b].y);
+}
+
+namespace {
+
+// Fills a compressed-row index: ids grouped by key, in input order within a group.
+template <typename KeyOf>
+void build_csr(std::size_t keys, std::size_t items, KeyOf key_of, std::vector<std::uint32_t>& begin,
+               std::vector<std::uint32_t>& ids) {
+  begin.assign(keys + 1, 0);
+  for (std::size_t i = 0; i < items; ++i) ++begin[key_of(i) + 1];
+  for (std::size_t k = 0; k < keys; ++k) begin[k + 1] += begin[k];
+  ids.assign(items, 0);
+  std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+  for (std::size_t i = 0; i < items; ++i) ids[fill[key_of(i)]++] = static_cast<std::uint32_t>(i);
+}
+
+}  // namespace
+
+void Map::derive() {
+  const std::size_t n = nodes_.size();
+  by_name_.reserve(n);
+  for (NodeId i = 0; i < n; ++i) by_name_.emplace(nodes_[i].name, i);
+
+  build_csr(
+      n, edges_.size(), [&](std::size_t e) { return edges_[e].from; }, out_begin_, out_ids_);
+  build_csr(
+      n, edges_.size(), [&](std::size_t e) { return edges_[e].to; }, in_begin_, in_ids_);
+
+  // Reverse edges, totals.
+  for (EdgeId e = 0; e < edges_.size(); ++e) {
+    Edge& ed = edges_[e];
+    if (auto r = find_edge(ed.to, ed.from)) ed.reverse = *r;
+    total_directed_length_ += ed.length;
+    // Count a two-way pair once: take the edge whose reverse has a larger id or is missing.
+    if (ed.reverse == kNoEdge || ed.reverse > e) total_undirected_length_ += ed.length;
+    max_edge_speed_ = std::max(max_edge_speed_, ed.max_speed);
+  }
+
+  // Undirected neighbours.
+  std::vector<std::vector<NodeId>> nb(n);
+  for (const Edge& ed : edges_) {
+    nb[ed.from].push_back(ed.to);
+    nb[ed.to].push_back(ed.from);
+  }
+  nb_begin_.assign(n + 1, 0);
+  nb_ids_.clear();
+  degree_.assign(n, 0);
+  for (NodeId i = 0; i < n; ++i) {
+    auto& v = nb[i];
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    degree_[i] = static_cast<int>(v.size());
+    nb_ids_.insert(nb_ids_.end(), v.begin(), v.end());
+    nb_begin_[i + 1] = static_cast<std::uint32_t>(nb_ids_.size());
+  }
+
+  // Articulation points of the undirected graph: iterative Tarjan (maps may be large).
+  articulation_.assign(n, 0);
+  {
+    std::vector<int> disc(n, -1), low(n, 0);
+    std::vector<NodeId> parent(n, kNoNode);
+    std::vector<std::uint32_t> next_child(n, 0);
+    int timer = 0;
+    for (NodeId root = 0; root < n; ++root) {
+      if (disc[root] != -1) continue;
+      int root_children = 0;
+      std::vector<NodeId> stack{root};
+      disc[root] = low[root] = timer++;
+      while (!stack.empty()) {
+        NodeId u = stack.back();
+        auto nbs = neighbours(u);
+        if (next_child[u] < nbs.size()) {
+          NodeId v = nbs[next_child[u]++];
+          if (disc[v] == -1) {
+            parent[v] = u;
+            disc[v] = low[v] = timer++;
+            if (u == root) ++root_children;
+            stack.push_back(v);
+          } else if (v != parent[u]) {
+            low[u] = std::min(low[u], disc[v]);
+          }
+        } else {
+          stack.pop_back();
+          NodeId p = parent[u];
+          if (p != kNoNode) {
+            low[p] = std::min(low[p], low[u]);
+            if (p != root && low[u] >= disc[p]) articulation_[p] = 1;
+          }
+        }
+      }
+      if (root_children > 1) articulation_[root] = 1;
+    }
+    for (NodeId i = 0; i < n; ++i) {
+      if (articulation_[i]) articulation_list_.push_back(i);
+    }
+  }
+
+  // Corridors: chains of nodes of undirected degree <= 2, bounded by branching nodes.
+  {
+    auto hop_length = [&](NodeId a, NodeId b) {
+      if (auto e = find_edge(a, b)) return edges_[*e].length;
+      if (auto e = find_edge(b, a)) return edges_[*e].length;
+      return distance(a, b);
+    };
+    auto in_chain = [&](NodeId v) { return degree_[v] <= 2 && degree_[v] > 0; };
+    std::vector<char> seen(n, 0);
+    for (NodeId s = 0; s < n; ++s) {
+      if (!in_chain(s) || seen[s]) continue;
+      // Walk to one end of the chain containing s.
+      NodeId prev = kNoNode, cur = s;
+      while (true) {
+        NodeId step = kNoNode;
+        for (NodeId w : neighbours(cur)) {
+          if (w != prev && in_chain(w)) step = w;
+        }
+        if (step == kNoNode || step == s) break;
+        prev = cur;
+        cur = step;
+      }
+      // Walk back from that end, collecting the chain in order.
+      Corridor c;
+      NodeId start = cur;
+      prev = kNoNode;
+      bool cycle = false;
+      while (true) {
+        seen[cur] = 1;
+        c.nodes.push_back(cur);
+        NodeId step = kNoNode;
+        for (NodeId w : neighbours(cur)) {
+          if (w != prev && in_chain(w) && !seen[w]) step = w;
+          if (w != prev && w == start && c.nodes.size() > 2) cycle = true;
+        }
+        if (step == kNoNode) break;
+        prev = cur;
+        cur = step;
+      }
+      auto outer = [&](NodeId end, NodeId inner) {
+        for (NodeId w : neighbours(end)) {
+          if (w != inner && !in_chain(w)) return w;
+        }
+        return end;  // dead end: the chain's own last node bounds it
+      };
+      const NodeId first = c.nodes.front(), last = c.nodes.back();
+      if (cycle) {
+        c.end_a = c.end_b = first;
+      } else {
+        c.end_a = outer(first, c.nodes.size() > 1 ? c.nodes[1] : kNoNode);
+        c.end_b = outer(last, c.nodes.size() > 1 ? c.nodes[c.nodes.size() - 2] : kNoNode);
+        if (c.nodes.size() == 1) {
+          // A single chain node: its (up to two) outer neighbours bound it.
+          auto nbs = neighbours(first);
+          c.end_a = nbs.size() > 0 && !in_chain(nbs[0]) ? nbs[0] : first;
+          c.end_b = nbs.size() > 1 && !in_chain(nbs[1]) ? nbs[1] : first;
+        }
+      }
+      if (c.end_a != first) c.length += hop_length(c.end_a, first);
+      for (std::size_t i = 1; i < c.nodes.size(); ++i)
+        c.length += hop_length(c.nodes[i - 1], c.nodes[i]);
+      if (c.end_b != last) c.length += hop_length(last, c.end_b);
+      if (cycle) c.length += hop_length(last, first);
+      corridors_.push_back(std::move(c));
+    }
+  }
+
+  // Crossing-edge pairs, via a uniform grid over segment bounding boxes.
+  {
+    std::vector<EdgeId> reps;  // one edge per undirected segment
+    for (EdgeId e = 0; e < edges_.size(); ++e) {
+      if (edges_[e].reverse == kNoEdge || edges_[e].reverse > e) reps.push_back(e);
+    }
+    auto pairs = detail::find_crossing_segments(*this, reps);
+    // Expand each segment pair to all directed edges of both segments.
+    std::vector<std::pair<EdgeId, EdgeId>> all;
+    for (auto [a, b] : pairs) {
+      EdgeId as[2] = {a, edges_[a].reverse}, bs[2] = {b, edges_[b].reverse};
+      for (EdgeId x : as) {
+        for (EdgeId y : bs) {
+          if (x != kNoEdge && y != kNoEdge) all.emplace_back(std::min(x, y), std::max(x, y));
+        }
+      }
+    }
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    crossing_pairs_ = all;
+    std::vector<std::pair<EdgeId, EdgeId>> sym;
+    for (auto [a, b] : all) {
+      sym.emplace_back(a, b);
+      sym.emplace_back(b, a);
+    }
+    std::sort(sym.begin(), sym.end());
+    build_csr(
+        edges_.size(), sym.size(), [&](std::size_t i) { return sym[i].first; }, cross_begin_,
+        cross_ids_);
+    for (auto& id : cross_ids_) id = sym[id].second;
+  }
+}
+
+MapBuilder::MapBuilder(std::string source) : source_(std::move(source)) {}
+
+void MapBuilder::add_node(std::string name, double x, double y, std::vector<std::string> tags) {
+  nodes_.push_back(Node{std::move(name), x, y, std::move(tags)});
+}
+
+void MapBuilder::add_edge(std::string from, std::string to, EdgeSpec spec) {
+  edges_.push_back(PendingEdge{std::move(from), std::move(to), std::move(spec)});
+}
+
+void MapBuilder::add_two_way_edge(const std::string& a, const std::string& b,
+                                  const EdgeSpec& spec) {
+  add_edge(a, b, spec);
+  add_edge(b, a, spec);
+}
+
+Map MapBuilder::build() && {
+  auto fail = [&](const std::string& what) { throw MapError(source_, what); };
+  if (nodes_.empty()) fail("the map has no nodes");
+  if (!(default_speed_ > 0.0) || !std::isfinite(default_speed_))
+    fail(fmt::format("default max speed must be a positive number, got {}", default_speed_));
+
+  Map m;
+  m.name_ = name_.empty() ? source_ : name_;
+  std::unordered_map<std::string, NodeId> ids;
+  ids.reserve(nodes_.size());
+  for (NodeId i = 0; i < nodes_.size(); ++i) {
+    const Node& nd = nodes_[i];
+    if (nd.name.empty()) fail(fmt::format("node #{} has no name", i + 1));
+    if (!std::isfinite(nd.x) || !std::isfinite(nd.y))
+      fail(fmt::format("node '{}' has a non-finite pose ({}, {})", nd.name, nd.x, nd.y));
+    if (!ids.emplace(nd.name, i).second) fail(fmt::format("duplicate node name '{}'", nd.name));
+  }
+  std::unordered_set<std::uint64_t> seen_edges;
+  m.edges_.reserve(edges_.size());
+  for (const PendingEdge& pe : edges_) {
+    const std::string label = fmt::format("edge {} -> {}", pe.from, pe.to);
+    auto f = ids.find(pe.from);
+    if (f == ids.end()) fail(fmt::format("{}: unknown source node '{}'", label, pe.from));
+    auto t = ids.find(pe.to);
+    if (t == ids.end()) fail(fmt::format("{}: unknown target node '{}'", label, pe.to));
+    if (f->second == t->second) fail(fmt::format("{}: an edge from a node to itself", label));
+    const std::uint64_t key = (std::uint64_t{f->second} << 32) | t->second;
+    if (!seen_edges.insert(key).second) fail(fmt::format("{}: duplicate edge", label));
+    Edge e;
+    e.from = f->second;
+    e.to = t->second;
+    const Node &a = nodes_[e.from], &b = nodes_[e.to];
+    e.length = pe.spec.length.value_or(std::hypot(a.x - b.x, a.y - b.y));
+    if (!std::isfinite(e.length) || e.length < 0.0)
+      fail(fmt::format("{}: length must be a non-negative number, got {}", label, e.length));
+    // Two nodes at the same pose would give a zero-length edge; keep traversal times positive.
+    if (e.length == 0.0) e.length = 1e-3;
+    e.max_speed = pe.spec.max_speed.value_or(default_speed_);
+    if (!std::isfinite(e.max_speed) || e.max_speed <= 0.0)
+      fail(fmt::format("{}: max speed must be a positive number, got {}", label, e.max_speed));
+    e.envelope_width = pe.spec.envelope_width;
+    if (std::isnan(e.envelope_width) || e.envelope_width <= 0.0)
+      fail(fmt::format("{}: envelope width must be positive, got {}", label, e.envelope_width));
+    e.action = pe.spec.action;
+    e.restriction = pe.spec.restriction.empty() ? "True" : pe.spec.restriction;
+    m.edges_.push_back(std::move(e));
+  }
+  m.nodes_ = std::move(nodes_);
+  m.derive();
+  return m;
+}
+
+}  // namespace mrpp::map

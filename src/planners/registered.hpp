@@ -1,0 +1,17 @@
+#pragma once
+// The list of planners the registry offers. Add a planner here to make it available to the CLI,
+// the experiments and the conformance suite.
+
+#include <vector>
+
+#include "mrpp/planners/naive.hpp"
+#include "mrpp/planners/prioritised.hpp"
+
+namespace mrpp::planners {
+
+inline std::vector<planning::PlannerInfo> registered_planners() {
+  return {naive_planner_info(), pp_name_planner_info(), pp_shortest_route_planner_info(),
+          pp_task_start_planner_info()};
+}
+
+}  // namespace mrpp::planners

@@ -1,0 +1,141 @@
+#include "mrpp/planning/base_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace mrpp::planning {
+
+void BasePlanner::begin_instance(const PlanningContext& ctx) {
+  ctx_ = &ctx;
+  const map::Map& m = *ctx.map;
+  if (sized_for_ != &m || holder_.size() != m.node_count()) {
+    sized_for_ = &m;
+    search_.emplace(m);
+    holder_.assign(m.node_count(), kNoRobot);
+    held_.resize(m.node_count());
+    held_list_.clear();
+  }
+  for (NodeId n : held_list_) holder_[n] = kNoRobot;
+  held_list_.clear();
+  for (const RobotView& r : ctx.robots) {
+    for (NodeId n : {r.at, r.leaving}) {
+      if (n == kNoNode) continue;
+      if (holder_[n] == kNoRobot) held_list_.push_back(n);
+      holder_[n] = r.id;
+    }
+  }
+  goal_distance_.assign(ctx.robots.size(), std::numeric_limits<double>::quiet_NaN());
+  if (name_rank_.size() != ctx.robots.size()) {
+    std::vector<RobotId> ids(ctx.robots.size());
+    std::iota(ids.begin(), ids.end(), RobotId{0});
+    std::sort(ids.begin(), ids.end(),
+              [&](RobotId a, RobotId b) { return *ctx.robots[a].name < *ctx.robots[b].name; });
+    name_rank_.assign(ids.size(), 0);
+    for (std::size_t i = 0; i < ids.size(); ++i) name_rank_[ids[i]] = i;
+  }
+}
+
+Groups BasePlanner::get_groups(const PlanningContext& ctx) const {
+  Groups g;
+  for (const RobotView& r : ctx.robots) {
+    if (r.goal == kNoNode || (r.goal == r.at && !r.moving())) {
+      g.inactive.push_back(r.id);
+    } else if (!r.planned_for_task) {
+      g.new_active.push_back(r.id);
+    } else {
+      g.active.push_back(r.id);
+    }
+  }
+  return g;
+}
+
+bool BasePlanner::allow_routing(const RobotView& r) const {
+  const std::size_t n = map().node_count();
+  if (r.goal == kNoNode) return false;
+  if (r.at == r.goal) return false;
+  return r.at < n && r.goal < n;
+}
+
+std::optional<routing::Route> BasePlanner::route_for_active(const RobotView& r,
+                                                           const routing::NodeSet* blocked) {
+  if (!allow_routing(r)) return std::nullopt;
+  routing::SearchOptions so;
+  so.metric = routing::CostMetric::kDistance;
+  so.speed = r.speed();
+  so.permissions = r.permissions;
+  so.blocked = blocked;
+  return search_->shortest(r.at, r.goal, so);
+}
+
+const routing::NodeSet& BasePlanner::held_by_others(RobotId self, std::span<const NodeId> extra) {
+  held_.clear();
+  for (NodeId n : held_list_) {
+    if (holder_[n] != self) held_.insert(n);
+  }
+  // With colliding planners two robots may hold one node; the robot's own nodes never block it.
+  const RobotView& r = ctx_->robots[self];
+  for (NodeId n : extra) held_.insert(n);
+  if (r.at != kNoNode) held_.erase(r.at);
+  if (r.leaving != kNoNode) held_.erase(r.leaving);
+  return held_;
+}
+
+double BasePlanner::distance_to_goal(const RobotView& r) {
+  double& d = goal_distance_[r.id];
+  if (std::isnan(d)) {
+    d = std::numeric_limits<double>::infinity();
+    if (r.goal != kNoNode) {
+      routing::SearchOptions so;
+      so.permissions = r.permissions;
+      if (auto route = search_->shortest(r.at, r.goal, so)) d = route->length + r.remaining_length;
+    }
+  }
+  return d;
+}
+
+std::vector<RobotId> BasePlanner::get_priorities(std::span<const RobotId> robots, Heuristic h,
+                                                 const std::vector<std::vector<NodeId>>* routes,
+                                                 NodeId target) {
+  std::vector<std::pair<double, RobotId>> score;
+  score.reserve(robots.size());
+  for (RobotId id : robots) {
+    const RobotView& r = ctx_->robots[id];
+    double s = 0.0;
+    switch (h) {
+      case Heuristic::kName:
+        s = static_cast<double>(name_rank_[id]);
+        break;
+      case Heuristic::kTaskStartTime:
+        s = r.task_start_time;
+        break;
+      case Heuristic::kClosestFirst:
+        s = distance_to_goal(r);
+        break;
+      case Heuristic::kDistanceToNode:
+      case Heuristic::kTimeToNode: {
+        const std::vector<NodeId>& route = (*routes)[id];
+        if (h == Heuristic::kDistanceToNode) {
+          s = routing::route_prefix_distance(map(), route, target) + r.remaining_length;
+        } else {
+          // max(eps, speed) as in the paper; per-edge limits make this a true arrival time.
+          s = routing::route_prefix_time(map(), route, target, std::max(1e-6, r.speed())) +
+              r.remaining_time;
+        }
+        break;
+      }
+    }
+    score.emplace_back(s, id);
+  }
+  std::stable_sort(score.begin(), score.end(), [&](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first < b.first;
+    return name_rank_[a.second] < name_rank_[b.second];
+  });
+  std::vector<RobotId> out;
+  out.reserve(score.size());
+  for (auto& [s, id] : score) out.push_back(id);
+  return out;
+}
+
+}  // namespace mrpp::planning

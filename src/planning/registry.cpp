@@ -1,0 +1,93 @@
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "mrpp/core/error.hpp"
+#include "mrpp/planners/naive.hpp"
+#include "mrpp/planners/prioritised.hpp"
+#include "mrpp/planning/planner.hpp"
+#include "planners/registered.hpp"
+
+namespace mrpp::planning {
+
+ParamValues::ParamValues(std::span<const ParamSpec> specs,
+                         const std::map<std::string, std::string>& given,
+                         std::string_view planner) {
+  for (const ParamSpec& s : specs) values_[s.name] = s.default_value;
+  for (const auto& [name, value] : given) {
+    auto spec = std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == name; });
+    if (spec == specs.end()) {
+      std::string known;
+      for (const ParamSpec& s : specs) known += (known.empty() ? "" : ", ") + s.name;
+      throw ConfigError(fmt::format("planner '{}' has no parameter '{}' (it has: {})", planner,
+                                    name, known.empty() ? "none" : known));
+    }
+    // Check the text parses as the declared type now, so a bad value fails before the run.
+    try {
+      std::size_t used = 0;
+      switch (spec->type) {
+        case ParamType::kInt:
+          (void)std::stoi(value, &used);
+          if (used != value.size()) throw std::invalid_argument("trailing text");
+          break;
+        case ParamType::kDouble: {
+          const double v = std::stod(value, &used);
+          if (used != value.size() || !std::isfinite(v)) throw std::invalid_argument("not finite");
+          break;
+        }
+        case ParamType::kBool:
+          if (value != "true" && value != "false") throw std::invalid_argument("not a bool");
+          break;
+        case ParamType::kChoice:
+          if (std::find(spec->choices.begin(), spec->choices.end(), value) == spec->choices.end())
+            throw std::invalid_argument("not a choice");
+          break;
+      }
+    } catch (const std::exception&) {
+      std::string want = spec->type == ParamType::kInt      ? "an integer"
+                         : spec->type == ParamType::kDouble ? "a number"
+                         : spec->type == ParamType::kBool   ? "true or false"
+                                                            : "one of: ";
+      if (spec->type == ParamType::kChoice) {
+        for (std::size_t i = 0; i < spec->choices.size(); ++i)
+          want += (i ? ", " : "") + spec->choices[i];
+      }
+      throw ConfigError(fmt::format("planner '{}': parameter '{}' must be {}, got '{}'", planner,
+                                    name, want, value));
+    }
+    values_[name] = value;
+  }
+}
+
+const std::string& ParamValues::raw(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) throw std::logic_error("undeclared planner parameter " + name);
+  return it->second;
+}
+int ParamValues::get_int(const std::string& name) const { return std::stoi(raw(name)); }
+double ParamValues::get_double(const std::string& name) const { return std::stod(raw(name)); }
+bool ParamValues::get_bool(const std::string& name) const { return raw(name) == "true"; }
+const std::string& ParamValues::get_choice(const std::string& name) const { return raw(name); }
+
+const std::vector<PlannerInfo>& planner_registry() {
+  // Explicit list, in the paper's order: no static-initialisation tricks.
+  static const std::vector<PlannerInfo> registry = planners::registered_planners();
+  return registry;
+}
+
+const PlannerInfo& planner_info(std::string_view name) {
+  for (const PlannerInfo& p : planner_registry()) {
+    if (p.name == name) return p;
+  }
+  std::string known;
+  for (const PlannerInfo& p : planner_registry()) known += (known.empty() ? "" : ", ") + p.name;
+  throw UnknownNameError(fmt::format("unknown planner '{}' (known: {})", name, known));
+}
+
+std::unique_ptr<Planner> make_planner(std::string_view name,
+                                      const std::map<std::string, std::string>& params) {
+  const PlannerInfo& info = planner_info(name);
+  return info.make(ParamValues(info.params, params, name));
+}
+
+}  // namespace mrpp::planning

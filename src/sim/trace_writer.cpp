@@ -1,0 +1,115 @@
+#include "sim/trace_writer.hpp"
+
+#include <fmt/format.h>
+
+namespace mrpp::sim::detail {
+
+std::string json_string(std::string_view s) {
+  std::string out;
+  out.reserve(s.size() + 2);
+  out += '"';
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          out += fmt::format("\\u{:04x}", static_cast<int>(c));
+        } else {
+          out += c;
+        }
+    }
+  }
+  out += '"';
+  return out;
+}
+
+void TraceWriter::header(const map::Map& m, const std::vector<char>& edge_in_trace,
+                         std::string_view planner, std::uint64_t seed, double duration,
+                         const std::vector<RobotSpec>& fleet, const std::vector<NodeId>& starts) {
+  if (!out_) return;
+  std::string s = fmt::format(R"({{"type":"header","format":"mrpp-trace/1","planner":{},"seed":{},)"
+                              R"("duration":{},"map":{{"name":{},"nodes":[)",
+                              json_string(planner), seed, duration, json_string(m.name()));
+  for (NodeId n = 0; n < m.node_count(); ++n) {
+    const map::Node& nd = m.node(n);
+    s += fmt::format(R"({}{{"name":{},"x":{},"y":{}}})", n ? "," : "", json_string(nd.name), nd.x,
+                     nd.y);
+  }
+  s += R"(],"edges":[)";
+  bool first = true;
+  for (EdgeId e = 0; e < m.edge_count(); ++e) {
+    if (!edge_in_trace[e]) continue;
+    const map::Edge& ed = m.edge(e);
+    s += fmt::format(R"({}{{"from":{},"to":{},"length":{},"max_speed":{}}})", first ? "" : ",",
+                     json_string(m.node(ed.from).name), json_string(m.node(ed.to).name), ed.length,
+                     ed.max_speed);
+    first = false;
+  }
+  s += R"(]},"robots":[)";
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    const RobotSpec& r = fleet[i];
+    s += fmt::format(R"({}{{"name":{},"speed":{},"width":{},"type":{},"start":{}}})", i ? "," : "",
+                     json_string(r.name), r.profile.speed, r.profile.width,
+                     json_string(r.profile.type), json_string(m.node(starts[i]).name));
+  }
+  s += "]}\n";
+  *out_ << s;
+}
+
+void TraceWriter::task(double t, std::string_view robot, std::string_view goal,
+                       std::string_view start, double optimal) {
+  if (!out_) return;
+  *out_ << fmt::format(R"({{"type":"task","t":{},"robot":{},"goal":{},"start":{},"optimal":{}}})"
+                       "\n",
+                       t, json_string(robot), json_string(goal), json_string(start), optimal);
+}
+
+void TraceWriter::depart(double t, std::string_view robot, std::string_view from,
+                         std::string_view to) {
+  if (!out_) return;
+  *out_ << fmt::format(R"({{"type":"depart","t":{},"robot":{},"from":{},"to":{}}})"
+                       "\n",
+                       t, json_string(robot), json_string(from), json_string(to));
+}
+
+void TraceWriter::arrive(double t, std::string_view robot, std::string_view node) {
+  if (!out_) return;
+  *out_ << fmt::format(R"({{"type":"arrive","t":{},"robot":{},"node":{}}})"
+                       "\n",
+                       t, json_string(robot), json_string(node));
+}
+
+void TraceWriter::complete(double t, std::string_view robot, std::string_view goal,
+                           double executed, double optimal) {
+  if (!out_) return;
+  *out_ << fmt::format(
+      R"({{"type":"complete","t":{},"robot":{},"goal":{},"executed":{},"optimal":{}}})"
+      "\n",
+      t, json_string(robot), json_string(goal), executed, optimal);
+}
+
+void TraceWriter::collision(double t, std::string_view kind, std::string_view a,
+                            std::string_view b) {
+  if (!out_) return;
+  *out_ << fmt::format(R"({{"type":"collision","t":{},"kind":{},"robots":[{},{}]}})"
+                       "\n",
+                       t, json_string(kind), json_string(a), json_string(b));
+}
+
+void TraceWriter::plan(double t, const std::string& fields) {
+  if (!out_) return;
+  *out_ << fmt::format(R"({{"type":"plan","t":{}{}}})"
+                       "\n",
+                       t, fields);
+}
+
+void TraceWriter::summary(const std::string& json_object) {
+  if (!out_) return;
+  *out_ << json_object << "\n";
+}
+
+}  // namespace mrpp::sim::detail
