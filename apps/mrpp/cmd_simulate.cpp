@@ -86,7 +86,8 @@ void add_simulate_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", opt->seed, "random seed (starts and tasks)")->capture_default_str();
-  cmd->add_option("--replan-interval", opt->replan, "s between planning instances while a robot waits")
+  cmd->add_option("--replan-interval", opt->replan,
+                  "s between planning instances while a robot waits")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--param", opt->params, "planner parameter NAME=VALUE (repeatable)");
@@ -119,7 +120,8 @@ void add_simulate_command(CLI::App& app) {
     }
     if (trace) trace->commit();
     if (opt->view) {
-      const std::filesystem::path page = std::filesystem::path(opt->trace).replace_extension(".html");
+      const std::filesystem::path page =
+          std::filesystem::path(opt->trace).replace_extension(".html");
       viewer::write_replay_html(opt->trace, page);
     }
     print_metrics(r, c);
@@ -127,7 +129,8 @@ void add_simulate_command(CLI::App& app) {
 }
 
 void add_planners_command(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("planners", "List the registered planners and their parameters");
+  CLI::App* cmd =
+      app.add_subcommand("planners", "List the registered planners and their parameters");
   cmd->callback([] {
     for (const planning::PlannerInfo& p : planning::planner_registry()) {
       fmt::print("{:<22} {}\n", p.name, p.description);

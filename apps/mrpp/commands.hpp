@@ -13,6 +13,8 @@ void add_aggregate_command(CLI::App& app);
 void add_view_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_planners_command(CLI::App& app);
+void add_experiment_command(CLI::App& app);
+void add_trial_command(CLI::App& app);
 
 
 }  // namespace mrpp::cli

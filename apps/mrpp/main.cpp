@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   mrpp::cli::add_route_command(app);
   mrpp::cli::add_simulate_command(app);
   mrpp::cli::add_planners_command(app);
+  mrpp::cli::add_experiment_command(app);
+  mrpp::cli::add_trial_command(app);
   mrpp::cli::add_aggregate_command(app);
   mrpp::cli::add_view_command(app);
   try {

@@ -5,8 +5,7 @@
 
 namespace mrpp::metrics {
 
-void compute_task_metrics(const std::vector<CompletedTask>& tasks, double duration,
-                          RunMetrics& m) {
+void compute_task_metrics(const std::vector<CompletedTask>& tasks, double duration, RunMetrics& m) {
   double sum_exec = 0.0, sum_opt = 0.0, sum_ratio = 0.0;
   int n = 0;
   for (const CompletedTask& t : tasks) {

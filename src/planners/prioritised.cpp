@@ -2,10 +2,7 @@
 
 namespace mrpp::planners {
 
-planning::Plan PrioritisedPlanner::plan(const planning::PlanningContext& ctx) {
-  begin_instance(ctx);
-  planning::Plan plan;
-  plan.paths.resize(ctx.robots.size());
+void PrioritisedPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) {
   const planning::Groups g = get_groups(ctx);
   std::vector<RobotId> all;
   for (const auto* group : {&g.new_active, &g.active, &g.inactive})
@@ -14,47 +11,46 @@ planning::Plan PrioritisedPlanner::plan(const planning::PlanningContext& ctx) {
   reserved_.clear();  // every node of the routes planned so far
   for (RobotId id : order) {
     const planning::RobotView& r = ctx.robots[id];
+    if (!allow_routing(r)) continue;
     const routing::NodeSet& blocked = held_by_others(id, reserved_);
     auto route = route_for_active(r, &blocked);
     if (!route) continue;  // waits; its held nodes block the others already
     reserved_.insert(reserved_.end(), route->nodes.begin(), route->nodes.end());
     plan.paths[id] = std::move(route->nodes);
   }
-  return plan;
 }
 
 namespace {
-template <planning::Heuristic H>
-std::unique_ptr<planning::Planner> make_pp(const char* name) {
-  return std::make_unique<PrioritisedPlanner>(name, H);
+
+std::vector<planning::ParamSpec> pp_params() {
+  return planning::deferral_param_specs();
 }
+
+template <planning::Heuristic H>
+planning::PlannerInfo pp_info(const char* name, const char* label, const char* what) {
+  return {name, label,
+          std::string("prioritised planning, ") + what + " (paper Alg. PrioritisedPlanner)",
+          pp_params(), [](const planning::ParamValues& v) -> std::unique_ptr<planning::Planner> {
+            // The registry name is recovered from the heuristic: one factory per heuristic.
+            const char* n = H == planning::Heuristic::kName           ? "pp-name"
+                            : H == planning::Heuristic::kClosestFirst ? "pp-shortest-route"
+                                                                      : "pp-task-start";
+            return std::make_unique<PrioritisedPlanner>(n, H, planning::deferral_params_from(v));
+          }};
+}
+
 }  // namespace
 
 planning::PlannerInfo pp_name_planner_info() {
-  return {"pp-name", "PP (name)",
-          "prioritised planning, robots ordered by name (paper Alg. PrioritisedPlanner)",
-          {},
-          [](const planning::ParamValues&) {
-            return make_pp<planning::Heuristic::kName>("pp-name");
-          }};
+  return pp_info<planning::Heuristic::kName>("pp-name", "PP (name)", "robots ordered by name");
 }
-
 planning::PlannerInfo pp_shortest_route_planner_info() {
-  return {"pp-shortest-route", "PP (shortest route)",
-          "prioritised planning, robot closest to its goal first (paper Alg. PrioritisedPlanner)",
-          {},
-          [](const planning::ParamValues&) {
-            return make_pp<planning::Heuristic::kClosestFirst>("pp-shortest-route");
-          }};
+  return pp_info<planning::Heuristic::kClosestFirst>("pp-shortest-route", "PP (shortest route)",
+                                                     "robot closest to its goal first");
 }
-
 planning::PlannerInfo pp_task_start_planner_info() {
-  return {"pp-task-start", "PP (task start time)",
-          "prioritised planning, longest on its task first (paper Alg. PrioritisedPlanner)",
-          {},
-          [](const planning::ParamValues&) {
-            return make_pp<planning::Heuristic::kTaskStartTime>("pp-task-start");
-          }};
+  return pp_info<planning::Heuristic::kTaskStartTime>("pp-task-start", "PP (task start time)",
+                                                      "longest on its task first");
 }
 
 }  // namespace mrpp::planners

@@ -4,8 +4,21 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <string>
 
 namespace mrpp::planning {
+
+Plan BasePlanner::plan(const PlanningContext& ctx) {
+  begin_instance(ctx);
+  Plan plan;
+  plan.paths.resize(ctx.robots.size());
+  deferral_.update(ctx, holder_, *search_, effective_, deferral_reserved_, plan);
+  const PlanningContext effective{ctx.map, ctx.time, effective_};
+  ctx_ = &effective;
+  plan_core(effective, plan);
+  ctx_ = nullptr;
+  return plan;
+}
 
 void BasePlanner::begin_instance(const PlanningContext& ctx) {
   ctx_ = &ctx;
@@ -58,9 +71,41 @@ bool BasePlanner::allow_routing(const RobotView& r) const {
   return r.at < n && r.goal < n;
 }
 
+std::size_t BasePlanner::optimal_route_from(const RobotView& r) {
+  if (optimal_.size() != ctx_->robots.size()) optimal_.assign(ctx_->robots.size(), {});
+  OptimalRoute& o = optimal_[r.id];
+  if (o.goal == r.goal) {
+    auto here = std::find(o.nodes.begin(), o.nodes.end(), r.at);
+    if (here != o.nodes.end()) return static_cast<std::size_t>(here - o.nodes.begin());
+  }
+  o.goal = r.goal;
+  o.nodes.clear();
+  routing::SearchOptions so;
+  so.permissions = r.permissions;
+  so.speed = r.speed();
+  if (auto route = search_->shortest(r.at, r.goal, so)) {
+    o.nodes = std::move(route->nodes);
+    return 0;
+  }
+  return std::string::npos;
+}
+
 std::optional<routing::Route> BasePlanner::route_for_active(const RobotView& r,
-                                                           const routing::NodeSet* blocked) {
+                                                            const routing::NodeSet* blocked) {
   if (!allow_routing(r)) return std::nullopt;
+  const std::size_t from = optimal_route_from(r);
+  if (from == std::string::npos) return std::nullopt;  // unreachable even on the empty map
+  const std::vector<NodeId>& opt = optimal_[r.id].nodes;
+  bool clear = true;
+  if (blocked) {
+    for (std::size_t i = from + 1; i < opt.size() && clear; ++i) clear = !blocked->contains(opt[i]);
+  }
+  if (clear) {
+    routing::Route route;
+    route.nodes.assign(opt.begin() + static_cast<std::ptrdiff_t>(from), opt.end());
+    route.length = routing::route_length(map(), route.nodes);
+    return route;
+  }
   routing::SearchOptions so;
   so.metric = routing::CostMetric::kDistance;
   so.speed = r.speed();
@@ -76,6 +121,7 @@ const routing::NodeSet& BasePlanner::held_by_others(RobotId self, std::span<cons
   }
   // With colliding planners two robots may hold one node; the robot's own nodes never block it.
   const RobotView& r = ctx_->robots[self];
+  for (NodeId n : deferral_reserved_) held_.insert(n);
   for (NodeId n : extra) held_.insert(n);
   if (r.at != kNoNode) held_.erase(r.at);
   if (r.leaving != kNoNode) held_.erase(r.leaving);
@@ -87,9 +133,12 @@ double BasePlanner::distance_to_goal(const RobotView& r) {
   if (std::isnan(d)) {
     d = std::numeric_limits<double>::infinity();
     if (r.goal != kNoNode) {
-      routing::SearchOptions so;
-      so.permissions = r.permissions;
-      if (auto route = search_->shortest(r.at, r.goal, so)) d = route->length + r.remaining_length;
+      const std::size_t from = optimal_route_from(r);
+      if (from != std::string::npos) {
+        const auto& nodes = optimal_[r.id].nodes;
+        d = routing::route_length(map(), std::span<const NodeId>(nodes).subspan(from)) +
+            r.remaining_length;
+      }
     }
   }
   return d;

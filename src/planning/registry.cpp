@@ -1,6 +1,6 @@
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "mrpp/core/error.hpp"
 #include "mrpp/planners/naive.hpp"
@@ -15,7 +15,8 @@ ParamValues::ParamValues(std::span<const ParamSpec> specs,
                          std::string_view planner) {
   for (const ParamSpec& s : specs) values_[s.name] = s.default_value;
   for (const auto& [name, value] : given) {
-    auto spec = std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == name; });
+    auto spec =
+        std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == name; });
     if (spec == specs.end()) {
       std::string known;
       for (const ParamSpec& s : specs) known += (known.empty() ? "" : ", ") + s.name;
@@ -64,10 +65,18 @@ const std::string& ParamValues::raw(const std::string& name) const {
   if (it == values_.end()) throw std::logic_error("undeclared planner parameter " + name);
   return it->second;
 }
-int ParamValues::get_int(const std::string& name) const { return std::stoi(raw(name)); }
-double ParamValues::get_double(const std::string& name) const { return std::stod(raw(name)); }
-bool ParamValues::get_bool(const std::string& name) const { return raw(name) == "true"; }
-const std::string& ParamValues::get_choice(const std::string& name) const { return raw(name); }
+int ParamValues::get_int(const std::string& name) const {
+  return std::stoi(raw(name));
+}
+double ParamValues::get_double(const std::string& name) const {
+  return std::stod(raw(name));
+}
+bool ParamValues::get_bool(const std::string& name) const {
+  return raw(name) == "true";
+}
+const std::string& ParamValues::get_choice(const std::string& name) const {
+  return raw(name);
+}
 
 const std::vector<PlannerInfo>& planner_registry() {
   // Explicit list, in the paper's order: no static-initialisation tricks.

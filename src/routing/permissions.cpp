@@ -1,8 +1,8 @@
 #include "mrpp/routing/permissions.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
-#include <fmt/format.h>
 #include <unordered_map>
 
 #include "mrpp/core/error.hpp"
@@ -15,7 +15,8 @@ namespace {
 // factor := not factor | ( expr ) | identifier.
 class RestrictionParser {
  public:
-  RestrictionParser(std::string_view text, const RobotProfile& robot) : text_(text), robot_(robot) {}
+  RestrictionParser(std::string_view text, const RobotProfile& robot)
+      : text_(text), robot_(robot) {}
 
   bool parse() {
     bool v = expr();

@@ -29,7 +29,8 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
   const map::Node& gn = m.node(goal);
   auto h = [&](NodeId n) {
     const map::Node& a = m.node(n);
-    return std::hypot(a.x - gn.x, a.y - gn.y) / h_speed;
+    const double dx = a.x - gn.x, dy = a.y - gn.y;  // sqrt, not hypot: this is the hot loop
+    return std::sqrt(dx * dx + dy * dy) / h_speed;
   };
   // Min-heap on f, ties broken by larger g (deeper first), then node id: deterministic.
   auto worse = [](const QueueItem& a, const QueueItem& b) {
@@ -93,12 +94,12 @@ double route_prefix_distance(const map::Map& m, std::span<const NodeId> route, N
   return std::numeric_limits<double>::infinity();
 }
 
-double route_prefix_time(const map::Map& m, std::span<const NodeId> route, NodeId v,
-                         double speed) {
+double route_prefix_time(const map::Map& m, std::span<const NodeId> route, NodeId v, double speed) {
   double t = 0.0;
   for (std::size_t i = 0; i < route.size(); ++i) {
     if (route[i] == v) return t;
-    if (i + 1 < route.size()) t += traversal_time(m.edge(*m.find_edge(route[i], route[i + 1])), speed);
+    if (i + 1 < route.size())
+      t += traversal_time(m.edge(*m.find_edge(route[i], route[i + 1])), speed);
   }
   return std::numeric_limits<double>::infinity();
 }

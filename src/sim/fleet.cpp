@@ -1,11 +1,11 @@
 #include "mrpp/sim/fleet.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <yaml-cpp/yaml.h>
 
 #include "mrpp/core/error.hpp"
 
@@ -48,7 +48,8 @@ std::vector<RobotSpec> parse_fleet(const std::string& text, const std::string& s
       if (item["speed"]) r.profile.speed = item["speed"].as<double>();
       if (item["width"]) r.profile.width = item["width"].as<double>();
       if (item["type"]) r.profile.type = item["type"].as<std::string>();
-      if (item["attributes"]) r.profile.attributes = item["attributes"].as<std::vector<std::string>>();
+      if (item["attributes"])
+        r.profile.attributes = item["attributes"].as<std::vector<std::string>>();
       if (item["start"]) r.start = item["start"].as<std::string>();
     } catch (const YAML::Exception& e) {
       fail(fmt::format("robot #{} ('{}'): line {}: {}", index, r.name, e.mark.line + 1, e.msg));

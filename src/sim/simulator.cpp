@@ -1,9 +1,9 @@
 #include "mrpp/sim/simulator.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <queue>
 #include <stdexcept>
 
@@ -93,10 +93,9 @@ void Simulation::validate_and_place() {
   const std::size_t n_nodes = m_.node_count();
   if (cfg_.fleet.empty()) throw ConfigError("the fleet has no robots");
   if (!(cfg_.duration > 0.0) || !std::isfinite(cfg_.duration))
-    throw ConfigError(fmt::format("duration must be a positive number of seconds, got {}",
-                                  cfg_.duration));
-  if (!(cfg_.replan_interval > 0.0))
-    throw ConfigError("replan interval must be positive");
+    throw ConfigError(
+        fmt::format("duration must be a positive number of seconds, got {}", cfg_.duration));
+  if (!(cfg_.replan_interval > 0.0)) throw ConfigError("replan interval must be positive");
   if (cfg_.fleet.size() * 2 > n_nodes)
     throw ConfigError(fmt::format(
         "{} robots do not fit map '{}' with {} nodes: every robot needs a node to stand on and a "
@@ -143,7 +142,8 @@ void Simulation::validate_and_place() {
     if (!id)
       throw UnknownNameError(fmt::format("robot '{}': start node '{}' is not on map '{}'",
                                          r.spec->name, r.spec->start, m_.name()));
-    if (hold_count_[*id]) throw ConfigError(fmt::format("robots share start node '{}'", nname(*id)));
+    if (hold_count_[*id])
+      throw ConfigError(fmt::format("robots share start node '{}'", nname(*id)));
     r.at = *id;
     hold_count_[*id] = 1;
   }
@@ -153,9 +153,10 @@ void Simulation::validate_and_place() {
       // A start from which the robot can go nowhere and come back is unusable.
       const int c = comp[r.at];
       if (std::count(comp.begin(), comp.end(), c) < 2)
-        throw ConfigError(fmt::format("robot '{}': from start node '{}' it can reach no other node "
-                                      "and come back",
-                                      rname(r), nname(r.at)));
+        throw ConfigError(
+            fmt::format("robot '{}': from start node '{}' it can reach no other node "
+                        "and come back",
+                        rname(r), nname(r.at)));
       continue;
     }
     std::vector<int> size(n_nodes + 1, 0);
@@ -166,8 +167,8 @@ void Simulation::validate_and_place() {
       if (comp[v] == best && !hold_count_[v]) free.push_back(v);
     }
     if (free.size() < 2)
-      throw ConfigError(fmt::format("no free start node left for robot '{}' on map '{}'",
-                                    rname(r), m_.name()));
+      throw ConfigError(
+          fmt::format("no free start node left for robot '{}' on map '{}'", rname(r), m_.name()));
     r.at = free[rng_.below(free.size())];
     hold_count_[r.at] = 1;
   }
@@ -199,7 +200,8 @@ void Simulation::assign_task(Robot& r, double t) {
 
 RobotId Simulation::other_holder(NodeId n, const Robot& self) const {
   for (const Robot& o : robots_) {
-    if (&o != &self && (o.at == n || o.leaving == n)) return static_cast<RobotId>(&o - robots_.data());
+    if (&o != &self && (o.at == n || o.leaving == n))
+      return static_cast<RobotId>(&o - robots_.data());
   }
   return kNoRobot;
 }
@@ -317,7 +319,8 @@ std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) 
     if (p == r.last_traced_path) continue;
     r.last_traced_path = p;
     frag += (frag.empty() ? "" : ",") + detail::json_string(rname(r)) + ":[";
-    for (std::size_t i = 0; i < p.size(); ++i) frag += (i ? "," : "") + detail::json_string(nname(p[i]));
+    for (std::size_t i = 0; i < p.size(); ++i)
+      frag += (i ? "," : "") + detail::json_string(nname(p[i]));
     frag += "]";
   }
   if (!frag.empty()) s += R"(,"fragments":{)" + frag + "}";
@@ -386,9 +389,10 @@ void Simulation::plan_instance(double t) {
     std::vector<NodeId>& p = plan.paths[i];
     if (p.size() < 2) p.clear();
     if (!p.empty() && p.front() != r.at)
-      throw std::logic_error(fmt::format("planner '{}' gave robot '{}' a path that starts at '{}', "
-                                         "not at '{}'",
-                                         planner_->name(), rname(r), nname(p.front()), nname(r.at)));
+      throw std::logic_error(
+          fmt::format("planner '{}' gave robot '{}' a path that starts at '{}', "
+                      "not at '{}'",
+                      planner_->name(), rname(r), nname(p.front()), nname(r.at)));
     for (std::size_t k = 1; k < p.size(); ++k) {
       auto e = m_.find_edge(p[k - 1], p[k]);
       if (!e || !classes_[r.profile_class].permissions.allows(*e))

@@ -10,11 +10,21 @@ std::string json_string(std::string_view s) {
   out += '"';
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           out += fmt::format("\\u{:04x}", static_cast<int>(c));
@@ -83,8 +93,8 @@ void TraceWriter::arrive(double t, std::string_view robot, std::string_view node
                        t, json_string(robot), json_string(node));
 }
 
-void TraceWriter::complete(double t, std::string_view robot, std::string_view goal,
-                           double executed, double optimal) {
+void TraceWriter::complete(double t, std::string_view robot, std::string_view goal, double executed,
+                           double optimal) {
   if (!out_) return;
   *out_ << fmt::format(
       R"({{"type":"complete","t":{},"robot":{},"goal":{},"executed":{},"optimal":{}}})"

@@ -3,8 +3,7 @@
 // and active groups drives its own optimal route on the empty map (blocking set = ∅), ignoring
 // the others. Robots pass through each other; the simulator counts the collisions. It is the
 // throughput upper bound the paper measures every other planner against.
-// Departure: none. Routes are cached between instances (a suffix of a shortest route is a
-// shortest route), which changes nothing but speed.
+// Departure: none.
 
 #include "mrpp/planning/base_planner.hpp"
 
@@ -12,17 +11,13 @@ namespace mrpp::planners {
 
 class NaivePlanner final : public planning::BasePlanner {
  public:
+  // Robots pass through each other, so nothing ever needs moving aside.
+  NaivePlanner() : BasePlanner(planning::DeferralParams{.enabled = false}) {}
   std::string_view name() const override { return "naive"; }
   bool allows_collisions() const override { return true; }
-  void reset() override { cache_.clear(); }
-  planning::Plan plan(const planning::PlanningContext& ctx) override;
 
- private:
-  struct Cached {
-    NodeId goal = kNoNode;
-    std::vector<NodeId> route;
-  };
-  std::vector<Cached> cache_;
+ protected:
+  void plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) override;
 };
 
 planning::PlannerInfo naive_planner_info();

@@ -13,9 +13,12 @@ namespace mrpp::planners {
 
 class PrioritisedPlanner final : public planning::BasePlanner {
  public:
-  PrioritisedPlanner(std::string name, planning::Heuristic h) : name_(std::move(name)), h_(h) {}
+  PrioritisedPlanner(std::string name, planning::Heuristic h, planning::DeferralParams d)
+      : BasePlanner(d), name_(std::move(name)), h_(h) {}
   std::string_view name() const override { return name_; }
-  planning::Plan plan(const planning::PlanningContext& ctx) override;
+
+ protected:
+  void plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) override;
 
  private:
   std::string name_;

@@ -17,6 +17,7 @@
 #include <span>
 #include <vector>
 
+#include "mrpp/planning/deferral.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/node_set.hpp"
 #include "mrpp/routing/route_search.hpp"
@@ -32,8 +33,24 @@ struct Groups {
 };
 
 class BasePlanner : public Planner {
+ public:
+  explicit BasePlanner(DeferralParams deferral = {}) : deferral_(deferral) {}
+
+  /// Shared frame of every instance: records who holds what, runs spatial deferral (deferred
+  /// robots are routed to their side nodes first and hidden from plan_core as goal-less), then
+  /// lets the planner decide for everyone else.
+  Plan plan(const PlanningContext& ctx) final;
+  void reset() override {
+    deferral_.reset();
+    optimal_.clear();
+  }
+
  protected:
-  /// Call first in plan(): sizes the buffers for this map and fleet and records who holds what.
+  /// The planner's own algorithm. `ctx` is the effective view (deferred robots have no goal);
+  /// `plan.paths` is sized already and holds the deferred robots' paths: fill the others.
+  virtual void plan_core(const PlanningContext& ctx, Plan& plan) = 0;
+
+  /// Sizes the buffers for this map and fleet and records who holds what (called by plan()).
   void begin_instance(const PlanningContext& ctx);
 
   Groups get_groups(const PlanningContext& ctx) const;
@@ -43,11 +60,13 @@ class BasePlanner : public Planner {
 
   /// Algorithm 2: the robot's route from `at` to `goal` over its permissible sub-graph, avoiding
   /// `blocked` (null: the empty map). nullopt when routing is not allowed or there is no route.
+  /// A robot's empty-map shortest route is cached per task: when none of its remaining nodes is
+  /// blocked it is also the shortest on the filtered map, and no search runs.
   std::optional<routing::Route> route_for_active(const RobotView& r,
                                                  const routing::NodeSet* blocked);
 
-  /// The nodes held by robots other than `self` (at rest: its node; on an edge: both ends),
-  /// plus the extra nodes given. The set stays valid until the next call.
+  /// The nodes held by robots other than `self` (at rest: its node; on an edge: both ends), the
+  /// routes reserved for deferred robots, and the extra nodes given. Valid until the next call.
   const routing::NodeSet& held_by_others(RobotId self, std::span<const NodeId> extra = {});
 
   /// Robot holding node n (kNoRobot if free). With colliding planners, any one of them.
@@ -73,8 +92,19 @@ class BasePlanner : public Planner {
   std::vector<RobotId> holder_;
   std::vector<NodeId> held_list_;
   routing::NodeSet held_;
+  struct OptimalRoute {
+    NodeId goal = kNoNode;
+    std::vector<NodeId> nodes;
+  };
+  /// The cached empty-map shortest route of robot r from `at`, as an index into its nodes
+  /// (npos: no route). Recomputed when the goal changed or the robot left the route.
+  std::size_t optimal_route_from(const RobotView& r);
+  std::vector<OptimalRoute> optimal_;
   std::vector<double> goal_distance_;  // NaN until computed this instance
   std::vector<std::size_t> name_rank_;
+  DeferralResolver deferral_;
+  std::vector<RobotView> effective_;
+  std::vector<NodeId> deferral_reserved_;
 };
 
 }  // namespace mrpp::planning

@@ -24,7 +24,7 @@ inline double traversal_time(const map::Edge& e, double robot_speed) {
 
 struct SearchOptions {
   CostMetric metric = CostMetric::kDistance;
-  double speed = 1.0;                           ///< robot speed (m/s), used for kTime and `time`
+  double speed = 1.0;                            ///< robot speed (m/s), used for kTime and `time`
   const EdgePermissions* permissions = nullptr;  ///< null: every edge allowed
   const NodeSet* blocked = nullptr;              ///< nodes the route may not enter (start exempt)
 };

@@ -1,0 +1,64 @@
+#pragma once
+// The paper's evaluation grid (Section IV): every (planner, fleet size, seed) trial of one map,
+// run in parallel on the machine's cores, or written out as one self-contained command per trial
+// for GNU parallel or a Slurm job array.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mrpp/experiment/trials.hpp"
+#include "mrpp/map/map.hpp"
+
+namespace mrpp::experiment {
+
+struct ExperimentSpec {
+  std::shared_ptr<const map::Map> map;
+  std::string map_file;  ///< the file `map` came from; empty: the embedded default map
+  std::vector<std::string> planners;
+  std::vector<int> robots;
+  std::vector<std::uint64_t> seeds;
+  double duration_s = 3600.0;
+  double speed = 0.8;  ///< m/s, every robot
+  int jobs = 1;        ///< worker threads
+};
+
+/// One cell of the grid.
+struct TrialSpec {
+  std::string planner;
+  int robots = 0;
+  std::uint64_t seed = 0;
+};
+
+/// The grid in a fixed order: planners as given, then fleet size, then seed.
+std::vector<TrialSpec> expand_trials(const ExperimentSpec& spec);
+
+/// Runs one trial (one simulation) and reports it.
+TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial);
+
+/// Called after each finished trial with (done, total). From worker threads, serialised.
+using TrialProgressFn = std::function<void(std::size_t done, std::size_t total)>;
+
+/// Runs every trial on `spec.jobs` threads; results come back in expand_trials order, whatever
+/// the order they finished in. Throws the first trial's error, if any.
+std::vector<TrialResult> run_experiment(const ExperimentSpec& spec,
+                                        const TrialProgressFn& progress = {});
+
+/// One shell command per trial, running `mrpp trial ... --out OUT_DIR/trials/NAME.json` with the
+/// given mrpp executable; each line is self-contained (absolute paths, all options spelled out).
+std::vector<std::string> trial_commands(const ExperimentSpec& spec,
+                                        const std::filesystem::path& mrpp_binary,
+                                        const std::filesystem::path& out_dir);
+
+/// Checks a spec before anything runs: known planners, positive sizes, fleets that fit the map.
+/// Throws ConfigError / UnknownNameError.
+void validate_spec(const ExperimentSpec& spec);
+
+/// Parses "5-10", "5,7,9" or "3" (inclusive ranges, comma lists, mixed) into numbers; throws
+/// ConfigError naming `what` on anything else.
+std::vector<std::int64_t> parse_number_list(const std::string& text, const std::string& what);
+
+}  // namespace mrpp::experiment

@@ -1,0 +1,169 @@
+#include "mrpp/experiment/runner.hpp"
+
+#include <fmt/format.h>
+#include <atomic>
+#include <charconv>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "mrpp/core/error.hpp"
+#include "mrpp/planning/planner.hpp"
+#include "mrpp/sim/simulator.hpp"
+
+namespace mrpp::experiment {
+
+std::vector<TrialSpec> expand_trials(const ExperimentSpec& spec) {
+  std::vector<TrialSpec> out;
+  for (const std::string& p : spec.planners) {
+    for (int r : spec.robots) {
+      for (std::uint64_t s : spec.seeds) out.push_back({p, r, s});
+    }
+  }
+  return out;
+}
+
+void validate_spec(const ExperimentSpec& spec) {
+  if (!spec.map) throw ConfigError("experiment: no map");
+  if (spec.planners.empty()) throw ConfigError("experiment: no planners given");
+  for (const std::string& p : spec.planners) (void)planning::planner_info(p);
+  if (spec.robots.empty()) throw ConfigError("experiment: no fleet sizes given");
+  if (spec.seeds.empty()) throw ConfigError("experiment: no seeds given");
+  for (int r : spec.robots) {
+    if (r < 1) throw ConfigError(fmt::format("experiment: fleet size {} must be at least 1", r));
+    if (static_cast<std::size_t>(r) * 2 > spec.map->node_count())
+      throw ConfigError(fmt::format("experiment: {} robots do not fit map '{}' with {} nodes", r,
+                                    spec.map->name(), spec.map->node_count()));
+  }
+  if (!(spec.duration_s > 0.0)) throw ConfigError("experiment: duration must be positive");
+  if (!(spec.speed > 0.0)) throw ConfigError("experiment: speed must be positive");
+  if (spec.jobs < 1) throw ConfigError("experiment: --jobs must be at least 1");
+}
+
+TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial) {
+  sim::SimulationConfig c;
+  c.map = spec.map;
+  c.fleet = sim::uniform_fleet(trial.robots, spec.speed);
+  c.planner = trial.planner;
+  c.duration = spec.duration_s;
+  c.seed = trial.seed;
+  const sim::SimulationResult r = sim::run_simulation(c);
+  const metrics::RunMetrics& m = r.metrics;
+  TrialResult t;
+  t.map = spec.map->name();
+  t.planner = trial.planner;
+  t.robots = trial.robots;
+  t.seed = trial.seed;
+  t.duration_s = spec.duration_s;
+  t.throughput = m.throughput;
+  const bool any = m.throughput > 0;
+  t.poe_task = any ? m.poe_task : std::numeric_limits<double>::quiet_NaN();
+  t.poe_avg = any ? m.poe_avg : std::numeric_limits<double>::quiet_NaN();
+  t.collisions_node = m.collisions_node;
+  t.collisions_edge = m.collisions_edge;
+  t.collisions_crossing = m.collisions_crossing;
+  t.deadlocks_detected = m.deadlocks_detected;
+  t.deadlocks_resolved = m.deadlocks_resolved;
+  t.longest_stuck_s = m.longest_stuck_s;
+  t.plan_us_p50 = m.plan_us_p50;
+  t.plan_us_p95 = m.plan_us_p95;
+  t.wall_s = r.wall_s;
+  return t;
+}
+
+std::vector<TrialResult> run_experiment(const ExperimentSpec& spec,
+                                        const TrialProgressFn& progress) {
+  validate_spec(spec);
+  const std::vector<TrialSpec> trials = expand_trials(spec);
+  std::vector<TrialResult> results(trials.size());
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::mutex mu;
+  std::exception_ptr error;
+  auto worker = [&] {
+    while (true) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= trials.size()) return;
+      {
+        std::lock_guard lock(mu);
+        if (error) return;
+      }
+      try {
+        results[i] = run_trial(spec, trials[i]);
+      } catch (...) {
+        std::lock_guard lock(mu);
+        if (!error) error = std::current_exception();
+        return;
+      }
+      std::lock_guard lock(mu);
+      ++done;
+      if (progress) progress(done, trials.size());
+    }
+  };
+  const int n = std::max(1, std::min<int>(spec.jobs, static_cast<int>(trials.size())));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return results;
+}
+
+namespace {
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+}  // namespace
+
+std::vector<std::string> trial_commands(const ExperimentSpec& spec,
+                                        const std::filesystem::path& mrpp_binary,
+                                        const std::filesystem::path& out_dir) {
+  const auto bin = std::filesystem::absolute(mrpp_binary).lexically_normal();
+  const auto dir = std::filesystem::absolute(out_dir).lexically_normal() / "trials";
+  std::string map_arg;
+  if (!spec.map_file.empty())
+    map_arg = " --map " +
+              shell_quote(std::filesystem::absolute(spec.map_file).lexically_normal().string());
+  std::vector<std::string> out;
+  for (const TrialSpec& t : expand_trials(spec)) {
+    const std::string file = fmt::format("{}-{}-{}.json", t.planner, t.robots, t.seed);
+    out.push_back(
+        fmt::format("{} trial{} --planner {} --robots {} --seed {} --duration {} "
+                    "--speed {} --out {}",
+                    shell_quote(bin.string()), map_arg, t.planner, t.robots, t.seed,
+                    spec.duration_s, spec.speed, shell_quote((dir / file).string())));
+  }
+  return out;
+}
+
+std::vector<std::int64_t> parse_number_list(const std::string& text, const std::string& what) {
+  std::vector<std::int64_t> out;
+  auto bad = [&] {
+    throw ConfigError(fmt::format("{} '{}': expected numbers like 5-10 or 1,3,5", what, text));
+  };
+  auto number = [&](std::string_view s) {
+    std::int64_t v = 0;
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || p != s.data() + s.size() || s.empty()) bad();
+    return v;
+  };
+  std::string_view rest(text);
+  if (rest.empty()) bad();
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    std::string_view item = rest.substr(0, comma);
+    rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    const std::size_t dash = item.find('-', 1);
+    if (dash == std::string_view::npos) {
+      out.push_back(number(item));
+    } else {
+      const std::int64_t a = number(item.substr(0, dash)), b = number(item.substr(dash + 1));
+      if (b < a || b - a > 100000) bad();
+      for (std::int64_t v = a; v <= b; ++v) out.push_back(v);
+    }
+  }
+  return out;
+}
+
+}  // namespace mrpp::experiment

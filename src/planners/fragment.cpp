@@ -1,0 +1,197 @@
+#include "mrpp/planners/fragment.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace mrpp::planners {
+
+void FragmentPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) {
+  const std::size_t n = ctx.robots.size();
+  const map::Map& m = *ctx.map;
+  if (users_.size() != m.node_count() || corridors_for_ != &m) {
+    users_.assign(m.node_count(), {});
+    owner_.assign(m.node_count(), kNoRobot);
+    claimed_.resize(m.node_count());
+    corridor_of_.assign(m.node_count(), -1);
+    for (std::size_t c = 0; c < m.corridors().size(); ++c) {
+      for (NodeId v : m.corridors()[c].nodes) corridor_of_[v] = static_cast<int>(c);
+    }
+    corridors_for_ = &m;
+    touched_.clear();
+  }
+  for (NodeId v : touched_) {
+    users_[v].clear();
+    owner_[v] = kNoRobot;
+  }
+  touched_.clear();
+  routes_.assign(n, {});
+  prefix_.resize(n);
+  fragments_.assign(n, {});
+
+  // FindRoutes: one global occupancy; each new or active robot routes on its filtered map.
+  const planning::Groups g = get_groups(ctx);
+  std::vector<RobotId> routed;
+  for (const auto* group : {&g.new_active, &g.active}) {
+    for (RobotId a : *group) {
+      auto route = route_for_active(ctx.robots[a], &held_by_others(a));
+      if (!route) continue;  // passive: empty fragment, tries again next instance
+      routes_[a] = std::move(route->nodes);
+      routed.push_back(a);
+    }
+  }
+
+  // Prefix metric along each route (what GetPriorities' distance_to_node / time_to_node
+  // compute), including what is left of the edge a moving robot is on.
+  for (RobotId a : routed) {
+    const planning::RobotView& r = ctx.robots[a];
+    const std::vector<NodeId>& route = routes_[a];
+    std::vector<double>& p = prefix_[a];
+    p.assign(route.size(), 0.0);
+    p[0] = opt_.metric == FragmentMetric::kTime ? r.remaining_time : r.remaining_length;
+    for (std::size_t i = 1; i < route.size(); ++i) {
+      const map::Edge& e = m.edge(*m.find_edge(route[i - 1], route[i]));
+      p[i] = p[i - 1] + (opt_.metric == FragmentMetric::kTime
+                             ? routing::traversal_time(e, std::max(1e-6, r.speed()))
+                             : e.length);
+    }
+    for (std::uint32_t i = 0; i < route.size(); ++i) {
+      auto& u = users_[route[i]];
+      if (u.empty()) touched_.push_back(route[i]);
+      u.push_back({a, i});
+    }
+  }
+
+  // GetCriticalPoints and, once per critical point, its owner (GetPriorities(...)[0]).
+  auto name_less = [&](RobotId x, RobotId y) { return *ctx.robots[x].name < *ctx.robots[y].name; };
+  for (NodeId v : touched_) {
+    const auto& u = users_[v];
+    if (u.size() < 2) continue;
+    RobotId best = kNoRobot;
+    double best_score = std::numeric_limits<double>::infinity();
+    for (const Use& use : u) {
+      const bool own_goal = ctx.robots[use.robot].goal == v;
+      if (opt_.own_goal_owned && own_goal) {  // the robot whose goal it is owns it
+        best = use.robot;
+        break;
+      }
+      const double s = metric_at(use.robot, use.index);
+      if (best == kNoRobot || s < best_score || (s == best_score && name_less(use.robot, best))) {
+        best = use.robot;
+        best_score = s;
+      }
+    }
+    owner_[v] = best;
+    plan.critical.push_back(v);
+  }
+  std::sort(plan.critical.begin(), plan.critical.end());
+
+  // AssignFragments, robots in order of who reaches their first critical point first.
+  std::vector<std::pair<double, RobotId>> order;
+  for (RobotId a : routed) {
+    double first = std::numeric_limits<double>::infinity();
+    for (std::uint32_t i = 0; i < routes_[a].size(); ++i) {
+      if (owner_[routes_[a][i]] != kNoRobot) {
+        first = metric_at(a, i);
+        break;
+      }
+    }
+    order.emplace_back(first, a);
+  }
+  std::sort(order.begin(), order.end(), [&](const auto& x, const auto& y) {
+    if (x.first != y.first) return x.first < y.first;
+    return name_less(x.second, y.second);
+  });
+  claimed_.clear();
+  for (auto [key, a] : order) {
+    const std::vector<NodeId>& route = routes_[a];
+    std::vector<std::vector<NodeId>>& collective = fragments_[a];
+    std::vector<NodeId> partial;
+    bool won = false;
+    int won_corridor = -1;  // corridor of the last critical point won
+    std::size_t i = 0;
+    for (; i < route.size(); ++i) {
+      const NodeId v = route[i];
+      if (owner_[v] == kNoRobot) {  // not critical: nobody else needs it
+        partial.push_back(v);
+        continue;
+      }
+      const bool may_pass = (opt_.pass == PassRule::kRoute && won) ||
+                            (opt_.pass == PassRule::kCorridor && won_corridor != -1 &&
+                             corridor_of_[v] == won_corridor);
+      if (!claimed_.contains(v) && (owner_[v] == a || may_pass)) {
+        partial.push_back(v);
+        claimed_.insert(v);
+        won = true;
+        won_corridor = corridor_of_[v];
+        continue;
+      }
+      break;
+    }
+    if (!partial.empty()) collective.push_back(std::move(partial));
+    // The rest of the route, split where ownership breaks (for the trace and tests only).
+    std::vector<NodeId> rest;
+    for (; i < route.size(); ++i) {
+      const NodeId v = route[i];
+      if (owner_[v] != kNoRobot && owner_[v] != a && !rest.empty()) {
+        collective.push_back(std::move(rest));
+        rest.clear();
+      }
+      rest.push_back(v);
+    }
+    if (!rest.empty()) collective.push_back(std::move(rest));
+    // Only the first fragment is driven, and only if it starts where the robot is.
+    if (!collective.empty() && collective.front().size() >= 2) plan.paths[a] = collective.front();
+  }
+}
+
+namespace {
+
+std::vector<planning::ParamSpec> fragment_params() {
+  std::vector<planning::ParamSpec> p = {
+      {"own_goal",
+       planning::ParamType::kChoice,
+       "critical",
+       "a robot's own goal: a critical point like any other (paper) or owned by that robot",
+       {"critical", "owned"}},
+      {"pass",
+       planning::ParamType::kChoice,
+       "corridor",
+       "after winning a critical point a robot may take later unclaimed ones: not at all "
+       "(paper), to the end of that corridor, or along its whole route (earlier code)",
+       {"none", "corridor", "route"}},
+  };
+  for (auto& d : planning::deferral_param_specs()) p.push_back(d);
+  return p;
+}
+
+template <FragmentMetric M>
+std::unique_ptr<planning::Planner> make_fragment(const planning::ParamValues& v) {
+  FragmentOptions o;
+  o.metric = M;
+  o.own_goal_owned = v.get_choice("own_goal") == "owned";
+  const std::string& pass = v.get_choice("pass");
+  o.pass = pass == "none"    ? PassRule::kNone
+           : pass == "route" ? PassRule::kRoute
+                             : PassRule::kCorridor;
+  return std::make_unique<FragmentPlanner>(
+      M == FragmentMetric::kTime ? "fragment-space-time" : "fragment-space-only", o,
+      planning::deferral_params_from(v));
+}
+
+}  // namespace
+
+planning::PlannerInfo fragment_space_only_planner_info() {
+  return {"fragment-space-only", "FP (space-only)",
+          "Fragment Planner, critical points to the robot nearest by route distance (paper "
+          "Algs. FindRoutes, GetCriticalPoints, AssignFragments)",
+          fragment_params(), &make_fragment<FragmentMetric::kDistance>};
+}
+
+planning::PlannerInfo fragment_space_time_planner_info() {
+  return {"fragment-space-time", "FP (space-time)",
+          "Fragment Planner, critical points to the robot that arrives first given edge speed "
+          "limits and robot speeds (paper Algs. FindRoutes, GetCriticalPoints, AssignFragments)",
+          fragment_params(), &make_fragment<FragmentMetric::kTime>};
+}
+
+}  // namespace mrpp::planners

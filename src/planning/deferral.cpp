@@ -1,0 +1,269 @@
+#include "mrpp/planning/deferral.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <queue>
+
+namespace mrpp::planning {
+
+std::vector<ParamSpec> deferral_param_specs() {
+  return {
+      {"deferral",
+       ParamType::kBool,
+       "true",
+       "detect deadlocks and move a robot aside (spatial deferral)",
+       {}},
+      {"cycle_confirm_s",
+       ParamType::kDouble,
+       "5",
+       "s a wait-for cycle of idle robots must last to count as a deadlock",
+       {}},
+      {"stall_timeout_s",
+       ParamType::kDouble,
+       "60",
+       "s a robot may stand behind an idle robot before that counts as a deadlock",
+       {}},
+      {"hold_max_s",
+       ParamType::kDouble,
+       "60",
+       "s at most a deferred robot holds its side node",
+       {}},
+  };
+}
+
+DeferralParams deferral_params_from(const ParamValues& v) {
+  DeferralParams p;
+  p.enabled = v.get_bool("deferral");
+  p.cycle_confirm_s = v.get_double("cycle_confirm_s");
+  p.stall_timeout_s = v.get_double("stall_timeout_s");
+  p.hold_max_s = v.get_double("hold_max_s");
+  return p;
+}
+
+const std::vector<NodeId>& DeferralResolver::desired_route(const RobotView& r,
+                                                           routing::RouteSearch& search) {
+  if (!desired_ok_[r.id]) {
+    desired_ok_[r.id] = 1;
+    desired_[r.id].clear();
+    if (r.goal != kNoNode && r.goal != r.at) {
+      routing::SearchOptions so;
+      so.permissions = r.permissions;
+      if (auto route = search.shortest(r.at, r.goal, so)) desired_[r.id] = std::move(route->nodes);
+    }
+  }
+  return desired_[r.id];
+}
+
+NodeId DeferralResolver::find_side_node(const RobotView& r, const std::vector<RobotId>& holder,
+                                        const routing::NodeSet& avoid, const PlanningContext& ctx,
+                                        double& distance) {
+  // Dijkstra from the robot over its sub-graph through free nodes; the first acceptable node
+  // settled is the nearest.
+  const map::Map& m = *ctx.map;
+  visited_.clear();
+  using Item = std::pair<double, NodeId>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  queue.emplace(r.remaining_length, r.at);
+  while (!queue.empty()) {
+    auto [d, u] = queue.top();
+    queue.pop();
+    if (visited_.contains(u)) continue;
+    visited_.insert(u);
+    if (u != r.at && !avoid.contains(u) && goal_owner_[u] == kNoRobot) {
+      distance = d;
+      return u;
+    }
+    for (EdgeId e : m.out_edges(u)) {
+      const NodeId v = m.edge(e).to;
+      if (!r.permissions->allows(e) || visited_.contains(v)) continue;
+      if (holder[v] != kNoRobot && holder[v] != r.id) continue;
+      queue.emplace(d + m.edge(e).length, v);
+    }
+  }
+  return kNoNode;
+}
+
+bool DeferralResolver::done(const Deferral& d, const RobotView& r,
+                            const PlanningContext& ctx) const {
+  if (d.arrived_at < 0.0) return ctx.time - d.since > params_.give_up_s;
+  if (ctx.time - d.arrived_at >= params_.hold_max_s) return true;
+  // Resume once no beneficiary's way still crosses this robot's own way to its goal.
+  const std::vector<NodeId>& mine = desired_[r.id];
+  for (RobotId b : d.beneficiaries) {
+    const RobotView& bv = ctx.robots[b];
+    if (bv.task_start_time > d.since) continue;  // it has finished the task it was blocked on
+    const std::vector<NodeId>& theirs = desired_[b];
+    for (NodeId n : theirs) {
+      if (std::find(mine.begin(), mine.end(), n) != mine.end()) return false;
+    }
+  }
+  return true;
+}
+
+void DeferralResolver::update(const PlanningContext& ctx, const std::vector<RobotId>& holder,
+                              routing::RouteSearch& search, std::vector<RobotView>& effective,
+                              std::vector<NodeId>& reserved, Plan& plan) {
+  const std::size_t n = ctx.robots.size();
+  const map::Map& m = *ctx.map;
+  const double t = ctx.time;
+  effective.assign(ctx.robots.begin(), ctx.robots.end());
+  reserved.clear();
+  if (!params_.enabled) return;
+  deferred_.resize(n);
+  desired_.resize(n);
+  desired_ok_.assign(n, 0);
+  if (avoid_.capacity() != m.node_count()) {
+    avoid_.resize(m.node_count());
+    visited_.resize(m.node_count());
+  }
+  goal_owner_.assign(m.node_count(), kNoRobot);
+  for (const RobotView& r : ctx.robots) {
+    if (r.goal != kNoNode) goal_owner_[r.goal] = r.id;
+  }
+
+  // 1. Deferrals under way: note arrival at the side node; end the finished ones.
+  for (RobotId id = 0; id < n; ++id) {
+    Deferral& d = deferred_[id];
+    if (!d.active) continue;
+    const RobotView& r = ctx.robots[id];
+    if (!r.moving() && r.at == d.side && d.arrived_at < 0.0) d.arrived_at = t;
+    desired_route(r, search);
+    for (RobotId b : d.beneficiaries) desired_route(ctx.robots[b], search);
+    if (done(d, r, ctx)) d.active = false;
+  }
+
+  // 2. Detection: idle robots and whom they wait for.
+  auto idle_for = [&](const RobotView& r) {
+    if (r.moving() || r.goal == kNoNode || r.goal == r.at || is_deferred(r.id)) return -1.0;
+    return t - r.idle_since;
+  };
+  std::vector<std::vector<RobotId>> waits(n);
+  for (RobotId id = 0; id < n; ++id) {
+    const RobotView& r = ctx.robots[id];
+    if (idle_for(r) < params_.cycle_confirm_s) continue;
+    const std::vector<NodeId>& route = desired_route(r, search);
+    for (std::size_t k = 1; k < route.size(); ++k) {
+      const RobotId h = holder[route[k]];
+      if (h != kNoRobot && h != id &&
+          std::find(waits[id].begin(), waits[id].end(), h) == waits[id].end())
+        waits[id].push_back(h);
+    }
+  }
+  std::vector<char> handled(n, 0);
+  for (RobotId id = 0; id < n; ++id) handled[id] = is_deferred(id);
+
+  auto resolve = [&](const std::vector<RobotId>& group, const std::vector<RobotId>& candidates,
+                     const char* kind) {
+    // Avoid every group member's way, the nodes others hold, and everybody's goals.
+    NodeId best_side = kNoNode;
+    RobotId best = kNoRobot;
+    for (int strict = 1; strict >= 0 && best == kNoRobot; --strict) {
+      double best_d = std::numeric_limits<double>::infinity();
+      for (RobotId c : candidates) {
+        const RobotView& cv = ctx.robots[c];
+        if (cv.moving()) continue;
+        avoid_.clear();
+        for (RobotId g : group) {
+          if (!strict && g == c) continue;  // relaxed: only the others' ways
+          for (NodeId x : desired_route(ctx.robots[g], search)) avoid_.insert(x);
+        }
+        double d = 0.0;
+        const NodeId side = find_side_node(cv, holder, avoid_, ctx, d);
+        if (side != kNoNode && d < best_d) {
+          best_d = d;
+          best = c;
+          best_side = side;
+        }
+      }
+    }
+    DeadlockReport report{kind, group};
+    plan.deadlocks.push_back(report);
+    for (RobotId g : group) handled[g] = 1;
+    if (best == kNoRobot) return;
+    Deferral& d = deferred_[best];
+    d.active = true;
+    d.side = best_side;
+    d.since = t;
+    d.arrived_at = -1.0;
+    d.beneficiaries.clear();
+    for (RobotId g : group) {
+      if (g != best) d.beneficiaries.push_back(g);
+    }
+    plan.deferrals.emplace_back(best, best_side);
+  };
+
+  // Wait-for cycles among idle robots (DFS with colours).
+  std::vector<int> colour(n, 0);
+  std::vector<RobotId> stack;
+  for (RobotId s = 0; s < n; ++s) {
+    if (colour[s] || waits[s].empty() || handled[s]) continue;
+    std::vector<std::pair<RobotId, std::size_t>> dfs{{s, 0}};
+    colour[s] = 1;
+    stack = {s};
+    while (!dfs.empty()) {
+      auto& [u, i] = dfs.back();
+      if (i < waits[u].size()) {
+        const RobotId v = waits[u][i++];
+        if (handled[v] || idle_for(ctx.robots[v]) < params_.cycle_confirm_s) continue;
+        if (colour[v] == 1) {
+          auto from = std::find(stack.begin(), stack.end(), v);
+          std::vector<RobotId> cycle(from, stack.end());
+          resolve(cycle, cycle, "cycle");
+          break;
+        }
+        if (colour[v] == 0) {
+          colour[v] = 1;
+          stack.push_back(v);
+          dfs.emplace_back(v, 0);
+        }
+      } else {
+        colour[u] = 2;
+        stack.pop_back();
+        dfs.pop_back();
+      }
+    }
+  }
+  // Long stalls behind a robot that stands still (idle, or parked with nothing to do).
+  for (RobotId id = 0; id < n; ++id) {
+    if (handled[id] || idle_for(ctx.robots[id]) < params_.stall_timeout_s) continue;
+    // Only robots that stand still themselves: one that is making progress will clear the way.
+    std::vector<RobotId> blockers;
+    for (RobotId b : waits[id]) {
+      const RobotView& bv = ctx.robots[b];
+      const bool parked = !bv.moving() && (bv.goal == kNoNode || bv.goal == bv.at);
+      if (handled[b] || is_deferred(b)) continue;
+      if (parked || idle_for(bv) >= params_.cycle_confirm_s) blockers.push_back(b);
+    }
+    if (blockers.empty()) continue;
+    std::vector<RobotId> group{id};
+    group.insert(group.end(), blockers.begin(), blockers.end());
+    resolve(group, group, "stall");
+  }
+
+  // 3. Deferred robots: no goal for the planner; routed first to their side node, and that
+  // route is reserved against everyone else.
+  for (RobotId id = 0; id < n; ++id) {
+    if (!is_deferred(id)) continue;
+    const Deferral& d = deferred_[id];
+    RobotView& e = effective[id];
+    e.goal = kNoNode;
+    if (e.at == d.side) continue;
+    avoid_.clear();
+    for (NodeId x : reserved) avoid_.insert(x);
+    for (RobotId o = 0; o < n; ++o) {
+      if (o == id) continue;
+      for (NodeId x : {ctx.robots[o].at, ctx.robots[o].leaving}) {
+        if (x != kNoNode) avoid_.insert(x);
+      }
+    }
+    routing::SearchOptions so;
+    so.permissions = e.permissions;
+    so.blocked = &avoid_;
+    if (auto route = search.shortest(e.at, d.side, so)) {
+      reserved.insert(reserved.end(), route->nodes.begin(), route->nodes.end());
+      plan.paths[id] = std::move(route->nodes);
+    }
+  }
+}
+
+}  // namespace mrpp::planning
