@@ -110,6 +110,7 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
   reserved.clear();
   if (!params_.enabled) return;
   deferred_.resize(n);
+  priority_.resize(n);
   desired_.resize(n);
   desired_ok_.assign(n, 0);
   if (avoid_.capacity() != m.node_count()) {
@@ -176,7 +177,7 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
         }
       }
     }
-    DeadlockReport report{kind, group};
+    DeadlockReport report{kind, group, best == kNoRobot ? "" : "deferral"};
     plan.deadlocks.push_back(report);
     for (RobotId g : group) handled[g] = 1;
     if (best == kNoRobot) return;
@@ -224,7 +225,21 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
     }
   }
   // Long stalls behind a robot that stands still (idle, or parked with nothing to do).
+  // Priority goes to one starved robot at a time: several at once would be prioritised planning
+  // in id order all over again.
+  bool priority_taken = false;
   for (RobotId id = 0; id < n; ++id) {
+    Priority& p = priority_[id];
+    if (p.active && (ctx.robots[id].task_start_time != p.task_start || is_deferred(id)))
+      p.active = false;
+    priority_taken = priority_taken || p.active;
+  }
+  std::vector<RobotId> by_idle(n);
+  for (RobotId id = 0; id < n; ++id) by_idle[id] = id;
+  std::stable_sort(by_idle.begin(), by_idle.end(), [&](RobotId a, RobotId b) {
+    return ctx.robots[a].idle_since < ctx.robots[b].idle_since;  // longest idle first
+  });
+  for (RobotId id : by_idle) {
     if (handled[id] || idle_for(ctx.robots[id]) < params_.stall_timeout_s) continue;
     // Only robots that stand still themselves: one that is making progress will clear the way.
     std::vector<RobotId> blockers;
@@ -234,20 +249,38 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
       if (handled[b] || is_deferred(b)) continue;
       if (parked || idle_for(bv) >= params_.cycle_confirm_s) blockers.push_back(b);
     }
-    if (blockers.empty()) continue;
+    if (blockers.empty()) {
+      if (waits[id].empty() && !priority_taken) {
+        // Nobody stands in its way, yet it has not moved: starved by the others' routes.
+        priority_taken = true;
+        priority_[id] = {true, ctx.robots[id].task_start_time};
+        plan.deadlocks.push_back({"starved", {id}, "priority"});
+        plan.prioritised.push_back(id);
+        handled[id] = 1;
+      }
+      continue;
+    }
     std::vector<RobotId> group{id};
     group.insert(group.end(), blockers.begin(), blockers.end());
+    // Any of them may make way, the stalled robot too: sending it aside also clears whatever
+    // else it stands in the way of (measured: better than moving blockers only).
     resolve(group, group, "stall");
   }
 
-  // 3. Deferred robots: no goal for the planner; routed first to their side node, and that
-  // route is reserved against everyone else.
+  // 3. Deferred robots, then starved ones: no goal for the planner; routed first (to the side
+  // node, or to the goal), and that route is reserved against everyone else.
+  std::vector<RobotId> first;
   for (RobotId id = 0; id < n; ++id) {
-    if (!is_deferred(id)) continue;
-    const Deferral& d = deferred_[id];
+    if (is_deferred(id)) first.push_back(id);
+  }
+  for (RobotId id = 0; id < n; ++id) {
+    if (priority_[id].active) first.push_back(id);
+  }
+  for (RobotId id : first) {
+    const NodeId target = is_deferred(id) ? deferred_[id].side : ctx.robots[id].goal;
     RobotView& e = effective[id];
     e.goal = kNoNode;
-    if (e.at == d.side) continue;
+    if (e.at == target || target == kNoNode) continue;
     avoid_.clear();
     for (NodeId x : reserved) avoid_.insert(x);
     for (RobotId o = 0; o < n; ++o) {
@@ -259,7 +292,7 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
     routing::SearchOptions so;
     so.permissions = e.permissions;
     so.blocked = &avoid_;
-    if (auto route = search.shortest(e.at, d.side, so)) {
+    if (auto route = search.shortest(e.at, target, so)) {
       reserved.insert(reserved.end(), route->nodes.begin(), route->nodes.end());
       plan.paths[id] = std::move(route->nodes);
     }

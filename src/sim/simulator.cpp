@@ -328,7 +328,9 @@ std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) 
     s += R"(,"deadlocks":[)";
     for (std::size_t i = 0; i < plan.deadlocks.size(); ++i) {
       const auto& d = plan.deadlocks[i];
-      s += fmt::format(R"({}{{"kind":{},"robots":[)", i ? "," : "", detail::json_string(d.kind));
+      s += fmt::format(R"({}{{"kind":{},"resolution":{},"robots":[)", i ? "," : "",
+                       detail::json_string(d.kind),
+                       detail::json_string(d.resolution.empty() ? "none" : d.resolution));
       for (std::size_t j = 0; j < d.robots.size(); ++j)
         s += (j ? "," : "") + detail::json_string(rname(robots_[d.robots[j]]));
       s += "]}";
@@ -342,6 +344,12 @@ std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) 
                        detail::json_string(rname(robots_[plan.deferrals[i].first])),
                        detail::json_string(nname(plan.deferrals[i].second)));
     s += "}";
+  }
+  if (!plan.prioritised.empty()) {
+    s += R"(,"prioritised":[)";
+    for (std::size_t i = 0; i < plan.prioritised.size(); ++i)
+      s += (i ? "," : "") + detail::json_string(rname(robots_[plan.prioritised[i]]));
+    s += "]";
   }
   if (cfg_.trace_timing) s += fmt::format(R"(,"wall_us":{})", std::llround(wall_us));
   return s;
@@ -405,7 +413,7 @@ void Simulation::plan_instance(double t) {
     if (!r.path.empty()) r.planned = true;
   }
   met_.deadlocks_detected += static_cast<int>(plan.deadlocks.size());
-  met_.deadlocks_resolved += static_cast<int>(plan.deferrals.size());
+  for (const auto& d : plan.deadlocks) met_.deadlocks_resolved += d.resolution.empty() ? 0 : 1;
   if (trace_.enabled()) trace_.plan(t, plan_fields(plan, wall_us));
   any_idle_ = false;
   for (Robot& r : robots_) {

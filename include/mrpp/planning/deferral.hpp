@@ -14,6 +14,10 @@
 //    made way for have moved (or `hold_max_s` passes), then resumes its task.
 // While deferred, a robot is planned first: its route to the side node is reserved (blocked) for
 // every other robot, so whichever planner runs cannot hand its way to anybody else.
+// A robot that has stood still for `stall_timeout_s` although nobody stands in its way is
+// starved: the others' routes keep taking its way (prioritised planning with a fixed order does
+// this). It is then planned first the same way, with its route to its goal reserved, until that
+// task is done.
 
 #include <vector>
 
@@ -47,10 +51,17 @@ class DeferralResolver {
               routing::RouteSearch& search, std::vector<RobotView>& effective,
               std::vector<NodeId>& reserved, Plan& plan);
 
-  void reset() { deferred_.clear(); }
+  void reset() {
+    deferred_.clear();
+    priority_.clear();
+  }
   bool is_deferred(RobotId r) const { return r < deferred_.size() && deferred_[r].active; }
 
  private:
+  struct Priority {
+    bool active = false;
+    double task_start = 0.0;  // the task it was given priority for
+  };
   struct Deferral {
     bool active = false;
     NodeId side = kNoNode;
@@ -66,6 +77,7 @@ class DeferralResolver {
 
   DeferralParams params_;
   std::vector<Deferral> deferred_;
+  std::vector<Priority> priority_;
   std::vector<std::vector<NodeId>> desired_;
   std::vector<char> desired_ok_;
   routing::NodeSet avoid_, visited_;

@@ -49,8 +49,14 @@ struct PlanningContext {
 
 /// A deadlock the planner detected (and, where `resolved`, moved a robot aside for).
 struct DeadlockReport {
-  std::string kind;  ///< "cycle" (wait-for cycle) or "stall" (no progress for too long)
+  /// "cycle" (idle robots waiting for each other in a cycle), "stall" (a robot stood still too
+  /// long behind one that stands still) or "starved" (a robot stood still too long although
+  /// nobody stands in its way: the others' routes keep taking its way).
+  std::string kind;
   std::vector<RobotId> robots;
+  /// How it was resolved: "deferral" (a robot sent aside), "priority" (the starved robot is
+  /// planned first until its task is done), or empty when nothing could be done this instance.
+  std::string resolution;
 };
 
 /// What a planning instance decides.
@@ -60,9 +66,11 @@ struct Plan {
   std::vector<std::vector<NodeId>> paths;
   /// Optional, for the trace and viewer: the critical points of this instance.
   std::vector<NodeId> critical;
-  /// Deadlocks detected at this instance, and robots sent aside (robot -> side node).
+  /// Deadlocks detected at this instance, robots sent aside (robot -> side node) and starved
+  /// robots given priority.
   std::vector<DeadlockReport> deadlocks;
   std::vector<std::pair<RobotId, NodeId>> deferrals;
+  std::vector<RobotId> prioritised;
 };
 
 /// The planner contract. Planners keep state between instances (lifelong planning); reset()
