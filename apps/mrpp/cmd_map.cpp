@@ -36,7 +36,8 @@ nlohmann::json stats_json(const map::MapStats& s) {
 
 void print_stats(const map::MapStats& s) {
   std::string hist;
-  for (auto [d, c] : s.degree_histogram) hist += fmt::format("{}{}:{}", hist.empty() ? "" : " ", d, c);
+  for (auto [d, c] : s.degree_histogram)
+    hist += fmt::format("{}{}:{}", hist.empty() ? "" : " ", d, c);
   fmt::print("map                  {}\n", s.name);
   fmt::print("nodes                {}\n", s.nodes);
   fmt::print("directed edges       {} ({} two-way pairs)\n", s.directed_edges, s.two_way_pairs);

@@ -32,7 +32,9 @@ void add_route_command(CLI::App& app) {
     so.metric = opt->by == "time" ? routing::CostMetric::kTime : routing::CostMetric::kDistance;
     so.speed = opt->speed;
     const auto r = search.shortest(from, to, so);
-    if (!r) throw Error(fmt::format("no route from '{}' to '{}' on map '{}'", opt->from, opt->to, m->name()));
+    if (!r)
+      throw Error(
+          fmt::format("no route from '{}' to '{}' on map '{}'", opt->from, opt->to, m->name()));
     std::string names;
     for (NodeId n : r->nodes) names += (names.empty() ? "" : " ") + m->node(n).name;
     fmt::print("route   {}\n", names);

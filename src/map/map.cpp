@@ -1,12 +1,12 @@
 #include "mrpp/map/map.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <unordered_set>
 
-#include "mrpp/core/error.hpp"
 #include "map/geometry.hpp"
+#include "mrpp/core/error.hpp"
 
 namespace mrpp::map {
 
