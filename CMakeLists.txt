@@ -76,6 +76,18 @@ if(MRPP_BUILD_TESTS)
       endif()
     endif()
   endforeach()
+
+  # --- Replay viewer in a real browser (issue 6; owner: viewer) ---------------------------------
+  # tests/viewer/browser/run.sh makes a one-hour, 10-robot trace on the Clock House map (with
+  # `mrpp simulate`, or a synthetic one while that does not exist), writes its page with
+  # `mrpp view` and drives headless Chromium over it (playwright-core, `npm ci` on first run).
+  # Needs node, npm and /usr/bin/chromium; without them it is skipped (exit 77), except under CI
+  # where it fails. The screenshot lands in the build folder as replay.png.
+  add_test(NAME viewer_browser
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/viewer/browser/run.sh
+                   $<TARGET_FILE:mrpp> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(viewer_browser PROPERTIES LABELS browser TIMEOUT 900 SKIP_RETURN_CODE 77)
+  # --- end of replay viewer browser test ---------------------------------------------------------
 endif()
 
 if(MRPP_BUILD_BENCH)

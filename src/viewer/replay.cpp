@@ -1,0 +1,346 @@
+// The replay viewer: validates a trace and embeds it into the page template
+// (src/viewer/replay_template.html, compiled in by cmake/embed_text.cmake).
+
+#include "mrpp/viewer/replay.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <system_error>
+#include <unordered_set>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "mrpp/core/error.hpp"
+
+namespace mrpp::viewer {
+
+namespace detail {
+/// The page template, generated at build time from src/viewer/replay_template.html.
+const std::string& replay_template();
+}  // namespace detail
+
+namespace {
+
+using nlohmann::json;
+
+constexpr std::string_view kTitleMarker = "@@MRPP_TITLE@@";
+constexpr std::string_view kTraceMarker = "@@MRPP_TRACE@@";
+
+/// `s` shortened and with control characters replaced, fit for a one-line message.
+std::string printable(std::string_view s, std::size_t max = 60) {
+  std::string out;
+  for (char c : s.substr(0, max)) out += static_cast<unsigned char>(c) < 0x20 ? '?' : c;
+  if (s.size() > max) out += "...";
+  return out;
+}
+
+/// Checks one trace line by line; every failure is a one-line mrpp::Error naming the line.
+class TraceChecker {
+ public:
+  explicit TraceChecker(std::string source) : source_(std::move(source)) {}
+
+  void check(std::size_t line_no, std::string_view line) {
+    line_ = line_no;
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::parse_error& e) {
+      // nlohmann's message reads "[json.exception...] parse error at line 1, column C: why".
+      std::string why = e.what();
+      if (auto pos = why.find("column "); pos != std::string::npos) {
+        if (auto colon = why.find(": ", pos); colon != std::string::npos)
+          why = why.substr(colon + 2);
+      }
+      fail(fmt::format("invalid JSON at column {}: {}", e.byte, printable(why, 120)));
+    }
+    if (!j.is_object()) fail("expected a JSON object");
+    if (line_no == 1) {
+      header(j);
+    } else {
+      event(j);
+    }
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw Error(fmt::format("{}: line {}: {}", source_, line_, what));
+  }
+
+  static bool is_name(const json& j) {
+    return j.is_string() && !j.get_ref<const std::string&>().empty();
+  }
+
+  const std::string& string_field(const json& j, const char* key, const std::string& where) const {
+    auto it = j.find(key);
+    if (it == j.end() || !it->is_string())
+      fail(fmt::format("{}: missing string \"{}\"", where, key));
+    return it->get_ref<const std::string&>();
+  }
+  double number_field(const json& j, const char* key, const std::string& where) const {
+    auto it = j.find(key);
+    if (it == j.end() || !it->is_number() || !std::isfinite(it->get<double>())) {
+      fail(fmt::format("{}: missing number \"{}\"", where, key));
+    }
+    return it->get<double>();
+  }
+  void optional_number(const json& j, const char* key, const std::string& where) const {
+    if (j.contains(key)) number_field(j, key, where);
+  }
+  void known_node(const json& j, const char* key, const std::string& where) const {
+    const std::string& name = string_field(j, key, where);
+    if (!nodes_.contains(name)) fail(fmt::format("{}: unknown node '{}'", where, printable(name)));
+  }
+  void known_robot(const json& j, const std::string& where) const {
+    const std::string& name = string_field(j, "robot", where);
+    if (!robots_.contains(name))
+      fail(fmt::format("{}: unknown robot '{}'", where, printable(name)));
+  }
+
+  void header(const json& h) {
+    if (h.value("type", json()) != "header") {
+      fail(
+          "the first line must be the header "
+          "({\"type\":\"header\",\"format\":\"mrpp-trace/1\",...})");
+    }
+    auto format = h.find("format");
+    if (format == h.end() || !format->is_string()) fail("header: missing string \"format\"");
+    if (*format != kTraceFormat) {
+      fail(fmt::format("header: unsupported format '{}' (this viewer reads {})",
+                       printable(format->get_ref<const std::string&>()), kTraceFormat));
+    }
+    optional_number(h, "duration", "header");
+    auto map = h.find("map");
+    if (map == h.end() || !map->is_object()) fail("header: missing object \"map\"");
+    auto nodes = map->find("nodes");
+    auto edges = map->find("edges");
+    if (nodes == map->end() || !nodes->is_array()) fail("header: missing array \"map.nodes\"");
+    if (edges == map->end() || !edges->is_array()) fail("header: missing array \"map.edges\"");
+    for (std::size_t i = 0; i < nodes->size(); ++i) {
+      const json& n = (*nodes)[i];
+      const std::string where = fmt::format("map.nodes[{}]", i);
+      if (!n.is_object()) fail(where + ": expected an object");
+      if (!is_name(n.value("name", json()))) fail(where + ": missing node name");
+      const std::string& name = n["name"].get_ref<const std::string&>();
+      number_field(n, "x", where);
+      number_field(n, "y", where);
+      if (!nodes_.insert(name).second) {
+        fail(fmt::format("{}: duplicate node name '{}'", where, printable(name)));
+      }
+    }
+    for (std::size_t i = 0; i < edges->size(); ++i) {
+      const json& e = (*edges)[i];
+      const std::string where = fmt::format("map.edges[{}]", i);
+      if (!e.is_object()) fail(where + ": expected an object");
+      known_node(e, "from", where);
+      known_node(e, "to", where);
+      optional_number(e, "length", where);
+      optional_number(e, "max_speed", where);
+    }
+    auto robots = h.find("robots");
+    if (robots == h.end() || !robots->is_array()) fail("header: missing array \"robots\"");
+    for (std::size_t i = 0; i < robots->size(); ++i) {
+      const json& r = (*robots)[i];
+      const std::string where = fmt::format("robots[{}]", i);
+      if (!r.is_object()) fail(where + ": expected an object");
+      if (!is_name(r.value("name", json()))) fail(where + ": missing robot name");
+      known_node(r, "start", where);
+      optional_number(r, "speed", where);
+      const std::string& name = r["name"].get_ref<const std::string&>();
+      if (!robots_.insert(name).second) {
+        fail(fmt::format("{}: duplicate robot name '{}'", where, printable(name)));
+      }
+    }
+  }
+
+  void event(const json& e) {
+    auto type_it = e.find("type");
+    if (type_it == e.end() || !type_it->is_string()) fail("missing string \"type\"");
+    const std::string& type = type_it->get_ref<const std::string&>();
+    if (seen_summary_) fail("an event after the summary line");
+    if (type == "header") fail("a second header");
+    if (type == "summary") {
+      seen_summary_ = true;
+      return;
+    }
+    const std::string where = type;
+    const double t = number_field(e, "t", where);
+    if (t < last_t_) {
+      fail(fmt::format("{}: time {} is before the previous event's {} (times never decrease)",
+                       where, t, last_t_));
+    }
+    last_t_ = t;
+    if (type == "depart") {
+      known_robot(e, where);
+      known_node(e, "from", where);
+      known_node(e, "to", where);
+    } else if (type == "arrive") {
+      known_robot(e, where);
+      known_node(e, "node", where);
+    } else if (type == "task") {
+      known_robot(e, where);
+      known_node(e, "goal", where);
+      optional_number(e, "optimal", where);
+    } else if (type == "complete") {
+      known_robot(e, where);
+      known_node(e, "goal", where);
+      number_field(e, "executed", where);
+      number_field(e, "optimal", where);
+    } else if (type == "defer") {
+      known_robot(e, where);
+      known_node(e, "to", where);
+    } else if (type == "collision" || type == "deadlock") {
+      auto list = e.find("robots");
+      if (list == e.end() || !list->is_array()) fail(where + ": missing array \"robots\"");
+      for (const json& name : *list) {
+        if (!name.is_string() || !robots_.contains(name.get_ref<const std::string&>())) {
+          fail(fmt::format("{}: unknown robot {}", where, printable(name.dump())));
+        }
+      }
+    } else if (type == "plan") {
+      if (e.contains("fragments")) {
+        const json& f = e["fragments"];
+        if (!f.is_object()) fail("plan: \"fragments\" must map robot names to lists of nodes");
+        for (const auto& [robot, list] : f.items()) {
+          if (!list.is_array()) fail(fmt::format("plan: fragments of '{}' must be a list", robot));
+        }
+      }
+      if (e.contains("critical") && !e["critical"].is_array()) {
+        fail("plan: \"critical\" must be a list of nodes");
+      }
+    }
+  }
+
+  std::string source_;
+  std::size_t line_ = 0;
+  std::unordered_set<std::string> nodes_;
+  std::unordered_set<std::string> robots_;
+  double last_t_ = -std::numeric_limits<double>::infinity();
+  bool seen_summary_ = false;
+};
+
+/// Escapes text for an HTML element's content or an attribute value.
+std::string html_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string render_replay_html(std::string_view trace_jsonl, const std::string& source_name) {
+  if (trace_jsonl.starts_with("\xEF\xBB\xBF")) trace_jsonl.remove_prefix(3);  // UTF-8 BOM
+  TraceChecker checker(source_name);
+  // The lines as they are, but with every '<' written as \u003c: in valid JSON a '<' can only be
+  // inside a string, where the escape means the same, and without '<' the data can never close
+  // (</script>) or confuse (<!--) the <script> element that holds it.
+  std::string data;
+  data.reserve(trace_jsonl.size() + trace_jsonl.size() / 64);
+  std::size_t line_no = 0;
+  std::size_t pos = 0;
+  while (pos < trace_jsonl.size()) {
+    auto end = trace_jsonl.find('\n', pos);
+    if (end == std::string_view::npos) end = trace_jsonl.size();
+    std::string_view line = trace_jsonl.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (line.ends_with('\r')) line.remove_suffix(1);
+    if (line.find_first_not_of(" \t") == std::string_view::npos) {
+      throw Error(fmt::format("{}: line {}: blank line", source_name, line_no));
+    }
+    checker.check(line_no, line);
+    for (char c : line) {
+      if (c == '<') {
+        data += "\\u003c";
+      } else {
+        data += c;
+      }
+    }
+    data += '\n';
+  }
+  if (line_no == 0) throw Error(fmt::format("{}: line 1: empty trace (no header)", source_name));
+
+  // Both markers are found in the template before either is filled in, so neither the name nor
+  // the data can be mistaken for a marker.
+  const std::string& page_template = detail::replay_template();
+  const auto title_at = page_template.find(kTitleMarker);
+  const auto trace_at = page_template.find(kTraceMarker);
+  if (title_at == std::string::npos || trace_at == std::string::npos || title_at > trace_at) {
+    throw Error("replay template: markers missing");  // a build problem, not bad input
+  }
+  std::string page;
+  page.reserve(page_template.size() + data.size() + source_name.size());
+  page.append(page_template, 0, title_at);
+  page += html_escape(source_name);
+  page.append(page_template, title_at + kTitleMarker.size(),
+              trace_at - title_at - kTitleMarker.size());
+  page += data;
+  page.append(page_template, trace_at + kTraceMarker.size());
+  return page;
+}
+
+void write_replay_html(const std::filesystem::path& trace, const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(out, ec) && fs::equivalent(trace, out, ec)) {
+    throw Error(fmt::format("{}: the output would overwrite the trace", out.string()));
+  }
+  std::string text;
+  {
+    std::ifstream in(trace, std::ios::binary);
+    if (!in) throw Error(fmt::format("{}: cannot open the trace", trace.string()));
+    std::ostringstream buf;
+    buf << in.rdbuf();
+    if (in.bad()) throw Error(fmt::format("{}: cannot read the trace", trace.string()));
+    text = std::move(buf).str();
+  }
+  const std::string page = render_replay_html(text, trace.string());
+
+  // Write beside the target, then rename: readers never see a partial page.
+  std::random_device rd;
+  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  const fs::path tmp = dir / fmt::format(".{}.tmp-{:08x}", out.filename().string(), rd());
+  {
+    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
+    if (!o) throw Error(fmt::format("{}: cannot write the replay page", out.string()));
+    o.write(page.data(), static_cast<std::streamsize>(page.size()));
+    o.close();
+    if (!o) {
+      fs::remove(tmp, ec);
+      throw Error(fmt::format("{}: cannot write the replay page", out.string()));
+    }
+  }
+  fs::rename(tmp, out, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw Error(fmt::format("{}: cannot write the replay page: {}", out.string(), ec.message()));
+  }
+}
+
+}  // namespace mrpp::viewer
