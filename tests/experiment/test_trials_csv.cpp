@@ -1,0 +1,375 @@
+// Tests for the trial record's file forms: trials.csv (round trip, strict errors), the per-trial
+// JSON object, and collecting trials from directories.
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mrpp/core/error.hpp"
+#include "mrpp/experiment/trials.hpp"
+
+namespace mrpp::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+
+TrialResult sample_trial() {
+  TrialResult t;
+  t.map = "kent-farm";
+  t.planner = "fragment-space-time";
+  t.robots = 7;
+  t.seed = 42;
+  t.duration_s = 3600;
+  t.throughput = 118;
+  t.poe_task = 1.1734;
+  t.poe_avg = 1.1523;
+  t.collisions_node = 1;
+  t.collisions_edge = 2;
+  t.collisions_crossing = 3;
+  t.deadlocks_detected = 4;
+  t.deadlocks_resolved = 3;
+  t.longest_stuck_s = 87.25;
+  t.plan_us_p50 = 212.5;
+  t.plan_us_p95 = 1833.0;
+  t.wall_s = 12.75;
+  return t;
+}
+
+void expect_same_double(double a, double b) {
+  if (std::isnan(a)) {
+    EXPECT_TRUE(std::isnan(b));
+  } else {
+    EXPECT_EQ(a, b);
+  }
+}
+
+void expect_equal(const TrialResult& a, const TrialResult& b) {
+  EXPECT_EQ(a.map, b.map);
+  EXPECT_EQ(a.planner, b.planner);
+  EXPECT_EQ(a.robots, b.robots);
+  EXPECT_EQ(a.seed, b.seed);
+  expect_same_double(a.duration_s, b.duration_s);
+  EXPECT_EQ(a.throughput, b.throughput);
+  expect_same_double(a.poe_task, b.poe_task);
+  expect_same_double(a.poe_avg, b.poe_avg);
+  EXPECT_EQ(a.collisions_node, b.collisions_node);
+  EXPECT_EQ(a.collisions_edge, b.collisions_edge);
+  EXPECT_EQ(a.collisions_crossing, b.collisions_crossing);
+  EXPECT_EQ(a.deadlocks_detected, b.deadlocks_detected);
+  EXPECT_EQ(a.deadlocks_resolved, b.deadlocks_resolved);
+  expect_same_double(a.longest_stuck_s, b.longest_stuck_s);
+  expect_same_double(a.plan_us_p50, b.plan_us_p50);
+  expect_same_double(a.plan_us_p95, b.plan_us_p95);
+  expect_same_double(a.wall_s, b.wall_s);
+}
+
+const std::string kHeader =
+    "map,planner,robots,seed,duration_s,throughput,poe_task,poe_avg,collisions_node,"
+    "collisions_edge,collisions_crossing,deadlocks_detected,deadlocks_resolved,longest_stuck_s,"
+    "plan_us_p50,plan_us_p95,wall_s";
+const std::string kGoodRow = "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5";
+
+std::string csv_error(const std::string& text) {
+  std::istringstream in(text);
+  try {
+    read_trials_csv(in, "t.csv");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+/// A fresh, empty folder under the system temp directory, removed at scope exit.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(fs::temp_directory_path() /
+              ("mrpp_test_trials_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+void write_file(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
+std::string trial_json_text(const TrialResult& t) {
+  nlohmann::json j = t;
+  return j.dump(2);
+}
+
+// ---- CSV -----------------------------------------------------------------------------------
+
+TEST(TrialsCsv, HeaderIsTheDocumentedColumnsInOrder) {
+  std::ostringstream out;
+  write_trials_csv(out, {});
+  EXPECT_EQ(out.str(), kHeader + "\n");
+  EXPECT_EQ(kTrialColumns.size(), 17u);
+}
+
+TEST(TrialsCsv, RoundTripKeepsEveryFieldExactly) {
+  TrialResult odd = sample_trial();
+  odd.map = "farm, \"north\" block";  // needs quoting
+  odd.planner = " spaced ";
+  odd.seed = std::numeric_limits<std::uint64_t>::max();
+  odd.poe_task = std::numeric_limits<double>::quiet_NaN();  // no task completed
+  odd.poe_avg = std::numeric_limits<double>::quiet_NaN();
+  odd.throughput = 0;
+  odd.duration_s = 0.1;
+  odd.plan_us_p50 = 1e-7;
+  odd.wall_s = 123456.789012345;
+  const std::vector<TrialResult> trials{sample_trial(), odd};
+
+  std::ostringstream out;
+  write_trials_csv(out, trials);
+  std::istringstream in(out.str());
+  const auto back = read_trials_csv(in, "mem");
+  ASSERT_EQ(back.size(), 2u);
+  expect_equal(back[0], trials[0]);
+  expect_equal(back[1], trials[1]);
+  EXPECT_NE(out.str().find("\"farm, \"\"north\"\" block\""), std::string::npos);
+  EXPECT_NE(out.str().find(",nan,nan,"), std::string::npos);
+}
+
+TEST(TrialsCsv, AcceptsCrLfBlankLinesAndByteOrderMark) {
+  const std::string text =
+      "\xEF\xBB\xBF" + kHeader + "\r\n" + kGoodRow + "\r\n\r\n" + kGoodRow + "\r\n";
+  std::istringstream in(text);
+  const auto trials = read_trials_csv(in, "t.csv");
+  ASSERT_EQ(trials.size(), 2u);
+  EXPECT_EQ(trials[1].planner, "pbs");
+  EXPECT_EQ(trials[1].plan_us_p95, 900.0);
+}
+
+TEST(TrialsCsv, WrongHeaderNamesLineOne) {
+  EXPECT_EQ(csv_error("map,planner\n"), "t.csv: line 1: header must be exactly '" + kHeader + "'");
+  std::string swapped = kHeader;
+  swapped.replace(swapped.find("robots,seed"), 11, "seed,robots");
+  EXPECT_NE(csv_error(swapped + "\n" + kGoodRow + "\n").find("t.csv: line 1: header"),
+            std::string::npos);
+}
+
+TEST(TrialsCsv, EmptyFileIsAnError) {
+  EXPECT_EQ(csv_error(""), "t.csv: empty file (no header row)");
+}
+
+TEST(TrialsCsv, WrongColumnCountNamesTheLine) {
+  EXPECT_EQ(csv_error(kHeader + "\n" + kGoodRow + "\nm,pbs,5,1\n"),
+            "t.csv: line 3: expected 17 columns, found 4");
+  EXPECT_EQ(csv_error(kHeader + "\n" + kGoodRow + ",extra\n"),
+            "t.csv: line 2: expected 17 columns, found 18");
+}
+
+TEST(TrialsCsv, NonNumbersNameLineAndColumn) {
+  auto with = [](const std::string& row) { return kHeader + "\n" + row + "\n"; };
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,abc,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+            "t.csv: line 2: column 'throughput': 'abc' is not an integer");
+  EXPECT_EQ(csv_error(with("m,pbs,5.5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+            "t.csv: line 2: column 'robots': '5.5' is not an integer");
+  EXPECT_EQ(csv_error(with("m,pbs,5,-1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+            "t.csv: line 2: column 'seed': '-1' is not an unsigned integer");
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2x,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+            "t.csv: line 2: column 'poe_task': '1.2x' is not a number");
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,")),
+            "t.csv: line 2: column 'wall_s': '' is not a number");
+  EXPECT_EQ(csv_error(with("m,pbs,5,1, 3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+            "t.csv: line 2: column 'duration_s': ' 3600' is not a number");
+}
+
+TEST(TrialsCsv, OutOfRangeValuesAreErrors) {
+  auto with = [](const std::string& row) { return kHeader + "\n" + row + "\n"; };
+  EXPECT_EQ(csv_error(with("m,pbs,0,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+            "t.csv: line 2: robots must be >= 1, got 0");
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,-2,0,1,1,10.5,200,900,3.5")),
+            "t.csv: line 2: collisions_edge must be >= 0, got -2");
+  EXPECT_NE(csv_error(with("m,pbs,5,1,inf,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5"))
+                .find("t.csv: line 2: duration_s must be a positive number"),
+            std::string::npos);
+  EXPECT_EQ(csv_error(with(",pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+            "t.csv: line 2: map must not be empty");
+}
+
+TEST(TrialsCsv, BadQuotingIsAnError) {
+  EXPECT_EQ(csv_error(kHeader + "\n\"m,pbs,5\n"), "t.csv: line 2: unterminated quoted field");
+  EXPECT_EQ(csv_error(kHeader + "\nm\"x,pbs\n"), "t.csv: line 2: quote inside an unquoted field");
+  EXPECT_EQ(csv_error(kHeader + "\n\"m\"x,pbs\n"), "t.csv: line 2: text after a closing quote");
+}
+
+TEST(TrialsCsv, NamesWithLineBreaksCannotBeWritten) {
+  TrialResult t = sample_trial();
+  t.map = "two\nlines";
+  std::ostringstream out;
+  EXPECT_THROW(write_trials_csv(out, {t}), Error);
+}
+
+// ---- JSON ----------------------------------------------------------------------------------
+
+TEST(TrialJson, KeysAreFormatVersionAndTheCsvColumns) {
+  const nlohmann::json j = sample_trial();
+  std::set<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.insert(k);
+  std::set<std::string> expected{"format", "version"};
+  for (auto c : kTrialColumns) expected.insert(std::string(c));
+  EXPECT_EQ(keys, expected);
+  EXPECT_EQ(j["format"], "mrpp-trial");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_TRUE(j["robots"].is_number_integer());
+  EXPECT_TRUE(j["seed"].is_number_unsigned());
+  EXPECT_EQ(j["poe_avg"], 1.1523);
+}
+
+TEST(TrialJson, RoundTripIncludingNanPoeAsNull) {
+  TrialResult t = sample_trial();
+  t.poe_avg = std::numeric_limits<double>::quiet_NaN();
+  t.seed = std::numeric_limits<std::uint64_t>::max();
+  const nlohmann::json j = t;
+  EXPECT_TRUE(j["poe_avg"].is_null());
+  const auto back = nlohmann::json::parse(j.dump()).get<TrialResult>();
+  expect_equal(back, t);
+}
+
+TEST(TrialJson, ExtraKeysAreIgnoredAndIntegersReadAsDoubles) {
+  nlohmann::json j = sample_trial();
+  j["runner"] = {{"git", "abc123"}};
+  j["duration_s"] = 3600;  // integer in JSON, double in the record
+  EXPECT_EQ(trial_from_json(j, "x.json").duration_s, 3600.0);
+}
+
+TEST(TrialJson, StrictErrorsNameSourceAndKey) {
+  auto error = [](const nlohmann::json& j) {
+    try {
+      trial_from_json(j, "runs/t1.json");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  nlohmann::json j = sample_trial();
+  j.erase("throughput");
+  EXPECT_EQ(error(j), "runs/t1.json: missing key \"throughput\"");
+  j = sample_trial();
+  j["robots"] = "seven";
+  EXPECT_EQ(error(j), "runs/t1.json: key \"robots\" must be an integer");
+  j = sample_trial();
+  j["robots"] = 7.5;
+  EXPECT_EQ(error(j), "runs/t1.json: key \"robots\" must be an integer");
+  j = sample_trial();
+  j["seed"] = -3;
+  EXPECT_EQ(error(j), "runs/t1.json: key \"seed\" must be an unsigned integer");
+  j = sample_trial();
+  j["wall_s"] = nullptr;
+  EXPECT_EQ(error(j), "runs/t1.json: key \"wall_s\" must be a number");
+  j = sample_trial();
+  j["format"] = "something-else";
+  EXPECT_EQ(error(j), "runs/t1.json: key \"format\" must be \"mrpp-trial\"");
+  j = sample_trial();
+  j["version"] = 2;
+  EXPECT_EQ(error(j), "runs/t1.json: unsupported version 2 (this mrpp reads version 1)");
+  j = sample_trial();
+  j["throughput"] = -1;
+  EXPECT_EQ(error(j), "runs/t1.json: throughput must be >= 0, got -1");
+  EXPECT_EQ(error(nlohmann::json::array()), "runs/t1.json: a trial must be a JSON object");
+  EXPECT_THROW(nlohmann::json::object().get<TrialResult>(), Error);
+}
+
+// ---- collect_trials ------------------------------------------------------------------------
+
+TEST(CollectTrials, FindsJsonAndCsvRecursivelySkippingHiddenAndOtherJson) {
+  TempDir dir("collect");
+  TrialResult a = sample_trial();
+  TrialResult b = sample_trial();
+  b.seed = 43;
+  TrialResult c = sample_trial();
+  c.robots = 8;
+  write_file(dir.path() / "jobs" / "a.json", trial_json_text(a));
+  write_file(dir.path() / "jobs" / "deeper" / "b.json", trial_json_text(b));
+  {
+    std::ostringstream csv;
+    write_trials_csv(csv, {c});
+    write_file(dir.path() / "machine2" / "trials.csv", csv.str());
+  }
+  write_file(dir.path() / "jobs" / "job-spec.json", R"({"planner": "pbs", "robots": 5})");
+  write_file(dir.path() / "notes.csv", "not,a,trials,file\n");
+  write_file(dir.path() / ".staging" / "hidden.json", "{ broken");
+
+  CollectReport report;
+  const auto trials = collect_trials({dir.path()}, {}, &report);
+  ASSERT_EQ(trials.size(), 3u);
+  EXPECT_EQ(report.files_read.size(), 3u);
+  ASSERT_EQ(report.files_ignored.size(), 1u);
+  EXPECT_EQ(report.files_ignored[0].filename(), "job-spec.json");
+  // Files in path order: jobs/a.json, jobs/deeper/b.json, machine2/trials.csv.
+  EXPECT_EQ(trials[0].trial.seed, 42u);
+  EXPECT_EQ(trials[1].trial.seed, 43u);
+  EXPECT_EQ(trials[2].trial.robots, 8);
+  EXPECT_EQ(trials[2].origin, (dir.path() / "machine2" / "trials.csv").string() + " line 2");
+
+  // A skipped path is never read.
+  const auto without_csv = collect_trials({dir.path()}, {dir.path() / "machine2" / "trials.csv"});
+  EXPECT_EQ(without_csv.size(), 2u);
+}
+
+TEST(CollectTrials, DuplicateTrialNamesBothFiles) {
+  TempDir dir("dup");
+  const TrialResult a = sample_trial();
+  write_file(dir.path() / "a.json", trial_json_text(a));
+  std::ostringstream csv;
+  write_trials_csv(csv, {sample_trial(), a});
+  write_file(dir.path() / "b" / "trials.csv", csv.str());
+  try {
+    collect_trials({dir.path()});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("duplicate trial (map kent-farm, planner fragment-space-time, robots 7, "
+                       "seed 42)"),
+              std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find((dir.path() / "a.json").string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find((dir.path() / "b" / "trials.csv").string() + " line 2"), std::string::npos)
+        << msg;
+  }
+}
+
+TEST(CollectTrials, BrokenFilesAndMissingInputsAreErrors) {
+  TempDir dir("broken");
+  write_file(dir.path() / "t.json", "{ \"format\": ");
+  try {
+    collect_trials({dir.path()});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind((dir.path() / "t.json").string() + ": not valid JSON", 0),
+              0u)
+        << e.what();
+  }
+  EXPECT_THROW(collect_trials({dir.path() / "nope"}), Error);
+  // A file named on the command line must be a trial file.
+  write_file(dir.path() / "spec.json", "{}");
+  EXPECT_THROW(collect_trials({dir.path() / "spec.json"}), Error);
+}
+
+}  // namespace
+}  // namespace mrpp::experiment
