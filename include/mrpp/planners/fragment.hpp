@@ -38,7 +38,7 @@ enum class PassRule { kNone, kCorridor, kRoute };
 struct FragmentOptions {
   FragmentMetric metric = FragmentMetric::kTime;
   bool own_goal_owned = false;  ///< "owned" rule instead of the paper's "critical"
-  PassRule pass = PassRule::kCorridor;
+  PassRule pass = PassRule::kNone;
 };
 
 class FragmentPlanner final : public planning::BasePlanner {
