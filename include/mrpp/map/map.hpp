@@ -3,6 +3,8 @@
 // (paper Section II-A). Built once by MapBuilder, then shared read-only by any number of
 // searches and threads: no search state lives here.
 
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
