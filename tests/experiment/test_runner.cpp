@@ -1,0 +1,170 @@
+// The experiment runner: the grid, parallel runs, emit-jobs + aggregate, bad specs.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "mrpp/core/error.hpp"
+#include "mrpp/experiment/aggregate.hpp"
+#include "mrpp/experiment/runner.hpp"
+#include "mrpp/map/default_map.hpp"
+
+namespace fs = std::filesystem;
+using mrpp::experiment::ExperimentSpec;
+
+namespace {
+
+std::shared_ptr<const mrpp::map::Map> default_map_ptr() {
+  return {&mrpp::map::default_map(), [](auto*) {}};
+}
+
+ExperimentSpec tiny_spec() {
+  ExperimentSpec s;
+  s.map = default_map_ptr();
+  s.planners = {"naive", "pp-name", "fragment-space-time"};
+  s.robots = {3, 5};
+  s.seeds = {1, 2};
+  s.duration_s = 300.0;
+  s.jobs = 2;
+  return s;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("mrpp-test-runner-" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+int run(const std::string& cmd) {
+  return std::system(cmd.c_str());
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(Runner, ExpandsTheGridInPlannerRobotSeedOrder) {
+  const auto trials = mrpp::experiment::expand_trials(tiny_spec());
+  ASSERT_EQ(trials.size(), 3u * 2u * 2u);
+  EXPECT_EQ(trials[0].planner, "naive");
+  EXPECT_EQ(trials[0].robots, 3);
+  EXPECT_EQ(trials[0].seed, 1u);
+  EXPECT_EQ(trials[1].seed, 2u);
+  EXPECT_EQ(trials[2].robots, 5);
+  EXPECT_EQ(trials.back().planner, "fragment-space-time");
+}
+
+TEST(Runner, ParallelRunGivesTheSameResultsAsASerialOne) {
+  ExperimentSpec serial = tiny_spec();
+  serial.jobs = 1;
+  const auto a = mrpp::experiment::run_experiment(serial);
+  const auto b = mrpp::experiment::run_experiment(tiny_spec());
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t progress_calls = 0;
+  (void)mrpp::experiment::run_experiment(tiny_spec(),
+                                         [&](std::size_t, std::size_t) { ++progress_calls; });
+  EXPECT_EQ(progress_calls, a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].planner, b[i].planner);
+    EXPECT_EQ(a[i].seed, b[i].seed);
+    EXPECT_EQ(a[i].throughput, b[i].throughput) << a[i].planner << " " << a[i].robots;
+    EXPECT_EQ(a[i].poe_avg, b[i].poe_avg);
+    if (a[i].planner != "naive") {
+      EXPECT_EQ(a[i].collisions_total(), 0);
+    }
+    EXPECT_GT(a[i].throughput, 0);
+  }
+}
+
+TEST(Runner, RejectsBadSpecsBeforeRunning) {
+  ExperimentSpec s = tiny_spec();
+  s.planners = {"no-such-planner"};
+  EXPECT_THROW(mrpp::experiment::validate_spec(s), mrpp::UnknownNameError);
+  s = tiny_spec();
+  s.robots = {300};  // 414 nodes cannot hold 300 robots and their goals
+  EXPECT_THROW(mrpp::experiment::validate_spec(s), mrpp::ConfigError);
+  s = tiny_spec();
+  s.seeds.clear();
+  EXPECT_THROW(mrpp::experiment::validate_spec(s), mrpp::ConfigError);
+}
+
+TEST(Runner, ParsesNumberLists) {
+  using mrpp::experiment::parse_number_list;
+  EXPECT_EQ(parse_number_list("5-8", "x"), (std::vector<std::int64_t>{5, 6, 7, 8}));
+  EXPECT_EQ(parse_number_list("1,3,10-11", "x"), (std::vector<std::int64_t>{1, 3, 10, 11}));
+  EXPECT_THROW(parse_number_list("", "x"), mrpp::ConfigError);
+  EXPECT_THROW(parse_number_list("5-", "x"), mrpp::ConfigError);
+  EXPECT_THROW(parse_number_list("9-5", "x"), mrpp::ConfigError);
+  EXPECT_THROW(parse_number_list("a", "x"), mrpp::ConfigError);
+}
+
+// A tiny experiment end to end through the CLI, then the same grid as emitted jobs run by GNU
+// parallel and merged by `mrpp aggregate`: both must give the same summary.
+TEST(RunnerCli, EmitJobsThenAggregateMatchesADirectRun) {
+  const fs::path dir = fresh_dir("emit");
+  const std::string bin = MRPP_BINARY;
+  const std::string grid =
+      " --planners naive,fragment-space-time --robots 3,4 --seeds 1-2 --duration 300";
+  ASSERT_EQ(run(bin + " experiment" + grid + " --jobs 2 --no-plots --out " +
+                (dir / "direct").string() + " >/dev/null 2>&1"),
+            0);
+  ASSERT_TRUE(fs::exists(dir / "direct" / "trials.csv"));
+  ASSERT_TRUE(fs::exists(dir / "direct" / "summary.md"));
+
+  const fs::path jobs = dir / "jobs.txt";
+  ASSERT_EQ(run(bin + " experiment" + grid + " --emit-jobs " + jobs.string() + " --out " +
+                (dir / "emitted").string() + " >/dev/null"),
+            0);
+  const std::string lines = slurp(jobs);
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 8);
+  // GNU parallel if the machine has it (the set-up script installs it), else the shell.
+  const bool have_parallel = run("command -v parallel >/dev/null 2>&1") == 0;
+  const std::string runner = have_parallel ? "parallel --will-cite -j 2 < " : "bash ";
+  ASSERT_EQ(run(runner + jobs.string() + " >/dev/null 2>&1"), 0);
+  ASSERT_EQ(run(bin + " aggregate " + (dir / "emitted" / "trials").string() + " --no-plots --out " +
+                (dir / "merged").string() + " >/dev/null 2>&1"),
+            0);
+
+  std::ifstream a(dir / "direct" / "trials.csv"), b(dir / "merged" / "trials.csv");
+  auto direct = mrpp::experiment::read_trials_csv(a, "direct");
+  auto merged = mrpp::experiment::read_trials_csv(b, "merged");
+  ASSERT_EQ(direct.size(), 8u);
+  ASSERT_EQ(merged.size(), direct.size());
+  for (std::size_t i = 0; i < direct.size(); ++i) {
+    EXPECT_EQ(direct[i].planner, merged[i].planner);
+    EXPECT_EQ(direct[i].robots, merged[i].robots);
+    EXPECT_EQ(direct[i].seed, merged[i].seed);
+    EXPECT_EQ(direct[i].throughput, merged[i].throughput);
+    EXPECT_EQ(direct[i].poe_avg, merged[i].poe_avg);
+  }
+  // The summaries agree on every number but wall-clock fields: compare Table II.
+  const auto sa = mrpp::experiment::summarize(direct);
+  const auto sb = mrpp::experiment::summarize(merged);
+  ASSERT_EQ(sa.relative.size(), sb.relative.size());
+  for (std::size_t i = 0; i < sa.relative.size(); ++i)
+    EXPECT_EQ(sa.relative[i].percent.mean, sb.relative[i].percent.mean);
+  fs::remove_all(dir);
+}
+
+TEST(RunnerCli, BadGridGivesOneLineAndExitTwo) {
+  const fs::path dir = fresh_dir("bad");
+  const std::string out = (dir / "err.txt").string();
+  const int rc = run(std::string(MRPP_BINARY) + " experiment --robots 5-x --out " +
+                     (dir / "o").string() + " 2>" + out + " >/dev/null");
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  const std::string err = slurp(out);
+  EXPECT_NE(err.find("--robots"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  fs::remove_all(dir);
+}
