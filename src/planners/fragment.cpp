@@ -155,7 +155,7 @@ std::vector<planning::ParamSpec> fragment_params() {
        {"critical", "owned"}},
       {"pass",
        planning::ParamType::kChoice,
-       "corridor",
+       "none",
        "after winning a critical point a robot may take later unclaimed ones: not at all "
        "(paper), to the end of that corridor, or along its whole route (earlier code)",
        {"none", "corridor", "route"}},

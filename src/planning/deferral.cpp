@@ -265,6 +265,13 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
     // Any of them may make way, the stalled robot too: sending it aside also clears whatever
     // else it stands in the way of (measured: better than moving blockers only).
     resolve(group, group, "stall");
+    // Stalled for twice as long: newcomers keep taking its way (robots whose goals lie in the
+    // dead-end row it is trapped in, say). Reserve its way as well, as for a starved robot.
+    if (idle_for(ctx.robots[id]) >= 2.0 * params_.stall_timeout_s && !priority_taken) {
+      priority_taken = true;
+      priority_[id] = {true, ctx.robots[id].task_start_time};
+      plan.prioritised.push_back(id);
+    }
   }
 
   // 3. Deferred robots, then starved ones: no goal for the planner; routed first (to the side
