@@ -1,0 +1,198 @@
+// One Fragment Planner (space-time, default parameters: pass=corridor, own_goal=critical,
+// deferral on) planning instance in a mid-run state: 10 robots on the default map (414 nodes;
+// target < 100 us) and 200 robots on a generated farm of about 10,000 nodes (target < 10 ms).
+// States are built directly: robots at random distinct nodes, a third of them half way along an
+// edge into their node, each with a random distinct free goal; half of them already planned for
+// their task; fixed seeds.
+// Three variants of the same instance:
+//   warm  - one planner plans the same state again and again: its per-task route cache is warm
+//           (no robot's cached shortest route is blocked, so no search runs for it);
+//   cold  - the planner is reset() before every instance: every robot's route is searched;
+//   fresh - a new planner every instance (also sizes its per-map buffers): the first instance of
+//           a run.
+//
+//   build-fp/bench_fragment --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <deque>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "mrpp/map/default_map.hpp"
+#include "mrpp/map/polytunnel.hpp"
+#include "mrpp/planners/fragment.hpp"
+#include "mrpp/planning/planner.hpp"
+#include "mrpp/routing/node_set.hpp"
+#include "mrpp/routing/route_search.hpp"
+
+namespace {
+
+using mrpp::NodeId;
+using mrpp::RobotId;
+
+struct State {
+  const mrpp::map::Map* map;
+  mrpp::routing::EdgePermissions perms;
+  mrpp::routing::RobotProfile profile;
+  std::deque<std::string> names;
+  std::vector<mrpp::planning::RobotView> robots;
+
+  State(const mrpp::map::Map& m, std::size_t n, unsigned seed)
+      : map(&m), perms(mrpp::routing::EdgePermissions::all(m)) {
+    std::mt19937 rng(seed);
+    std::vector<NodeId> nodes(m.node_count());
+    for (NodeId v = 0; v < nodes.size(); ++v) nodes[v] = v;
+    std::shuffle(nodes.begin(), nodes.end(), rng);
+    std::vector<char> taken(m.node_count(), 0);
+    for (std::size_t i = 0; i < n; ++i) taken[nodes[i]] = 1;
+    robots.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      auto& r = robots[i];
+      names.push_back(fmt::format("r{}", i));
+      r.id = static_cast<RobotId>(i);
+      r.name = &names.back();
+      r.profile = &profile;
+      r.permissions = &perms;
+      r.at = nodes[i];
+      r.planned_for_task = rng() % 2 == 0;
+      if (rng() % 3 == 0) {  // on an edge from a free neighbour, half way along
+        for (NodeId nb : m.neighbours(r.at)) {
+          auto e = m.find_edge(nb, r.at);
+          if (taken[nb] || !e) continue;
+          r.leaving = nb;
+          taken[nb] = 1;
+          r.remaining_length = m.edge(*e).length / 2;
+          r.remaining_time = r.remaining_length / std::min(profile.speed, m.edge(*e).max_speed);
+          break;
+        }
+      }
+    }
+    std::size_t next = n;
+    for (auto& r : robots) {
+      while (taken[nodes[next]]) ++next;
+      r.goal = nodes[next++];
+    }
+  }
+  mrpp::planning::PlanningContext ctx() const { return {map, 0.0, robots}; }
+
+  /// What the planner's searches face in this state: robots whose empty-map shortest route
+  /// enters a node another robot holds (searched again at every instance, warm cache or not),
+  /// and the nodes A* expands for those filtered searches and for all empty-map ones.
+  struct SearchLoad {
+    double blocked = 0, expanded_filtered = 0, expanded_empty = 0;
+  };
+  SearchLoad search_load() const {
+    SearchLoad load;
+    mrpp::routing::RouteSearch rs(*map);
+    mrpp::routing::NodeSet held(map->node_count());
+    for (const auto& r : robots) {
+      mrpp::routing::SearchOptions so;
+      so.permissions = &perms;
+      auto route = rs.shortest(r.at, r.goal, so);
+      load.expanded_empty += static_cast<double>(rs.last_expanded());
+      if (!route) continue;
+      held.clear();
+      for (const auto& o : robots) {
+        if (o.id == r.id) continue;
+        held.insert(o.at);
+        if (o.leaving != mrpp::kNoNode) held.insert(o.leaving);
+      }
+      const bool blocked = std::any_of(route->nodes.begin() + 1, route->nodes.end(),
+                                       [&](NodeId v) { return held.contains(v); });
+      if (!blocked) continue;
+      ++load.blocked;
+      so.blocked = &held;
+      rs.shortest(r.at, r.goal, so);
+      load.expanded_filtered += static_cast<double>(rs.last_expanded());
+    }
+    return load;
+  }
+};
+
+std::unique_ptr<mrpp::planning::Planner> make_fp() {
+  return mrpp::planning::make_planner("fragment-space-time");
+}
+
+void report(benchmark::State& state, const mrpp::map::Map& m, const State& s,
+            const mrpp::planning::Plan& plan) {
+  std::size_t driving = 0, driven_nodes = 0;
+  for (const auto& p : plan.paths) {
+    driving += p.size() >= 2;
+    driven_nodes += p.size();
+  }
+  state.counters["nodes"] = static_cast<double>(m.node_count());
+  state.counters["robots"] = static_cast<double>(s.robots.size());
+  state.counters["critical"] = static_cast<double>(plan.critical.size());
+  state.counters["driving"] = static_cast<double>(driving);
+  state.counters["fragment_nodes"] = static_cast<double>(driven_nodes);
+  const State::SearchLoad load = s.search_load();
+  state.counters["blocked_routes"] = load.blocked;
+  state.counters["expanded_filtered"] = load.expanded_filtered;
+  state.counters["expanded_empty"] = load.expanded_empty;
+}
+
+enum class Cache { kWarm, kCold, kFresh };
+
+void run(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots, unsigned seed,
+         Cache cache) {
+  const State s(m, robots, seed);
+  const auto ctx = s.ctx();
+  auto planner = make_fp();
+  mrpp::planning::Plan last = planner->plan(ctx);  // warms the cache for kWarm
+  for (auto _ : state) {
+    if (cache == Cache::kCold) planner->reset();
+    if (cache == Cache::kFresh) planner = make_fp();
+    last = planner->plan(ctx);
+    benchmark::DoNotOptimize(last);
+  }
+  report(state, m, s, last);
+}
+
+const mrpp::map::Map& big_farm() {
+  // 10 tunnels x 20 rows x 46 nodes (460 m rows) with two-lane headlands: 10,006 nodes.
+  static const mrpp::map::Map m = [] {
+    mrpp::map::PolytunnelParams p;
+    p.name = "farm_10k";
+    p.tunnels = 10;
+    p.rows_per_tunnel = 20;
+    p.nodes_per_row = 46;
+    p.row_length = 460.0;
+    return mrpp::map::generate_polytunnel(p);
+  }();
+  return m;
+}
+
+void BM_fp_default_map_10_robots_warm(benchmark::State& state) {
+  run(state, mrpp::map::default_map(), 10, 1, Cache::kWarm);
+}
+void BM_fp_default_map_10_robots_cold(benchmark::State& state) {
+  run(state, mrpp::map::default_map(), 10, 1, Cache::kCold);
+}
+void BM_fp_default_map_10_robots_fresh(benchmark::State& state) {
+  run(state, mrpp::map::default_map(), 10, 1, Cache::kFresh);
+}
+void BM_fp_farm_10k_200_robots_warm(benchmark::State& state) {
+  run(state, big_farm(), 200, 2, Cache::kWarm);
+}
+void BM_fp_farm_10k_200_robots_cold(benchmark::State& state) {
+  run(state, big_farm(), 200, 2, Cache::kCold);
+}
+void BM_fp_farm_10k_200_robots_fresh(benchmark::State& state) {
+  run(state, big_farm(), 200, 2, Cache::kFresh);
+}
+
+BENCHMARK(BM_fp_default_map_10_robots_warm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_fp_default_map_10_robots_cold)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_fp_default_map_10_robots_fresh)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_fp_farm_10k_200_robots_warm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_fp_farm_10k_200_robots_cold)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_fp_farm_10k_200_robots_fresh)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
