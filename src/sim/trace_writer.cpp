@@ -1,6 +1,7 @@
 #include "sim/trace_writer.hpp"
 
 #include <fmt/format.h>
+#include <cmath>
 
 namespace mrpp::sim::detail {
 
@@ -54,17 +55,27 @@ void TraceWriter::header(const map::Map& m, const std::vector<char>& edge_in_tra
   for (EdgeId e = 0; e < m.edge_count(); ++e) {
     if (!edge_in_trace[e]) continue;
     const map::Edge& ed = m.edge(e);
-    s += fmt::format(R"({}{{"from":{},"to":{},"length":{},"max_speed":{}}})", first ? "" : ",",
+    // Envelope and restriction only where they restrict: a mixed fleet's trace stays
+    // self-contained without bloating the common case.
+    std::string extra;
+    if (std::isfinite(ed.envelope_width))
+      extra += fmt::format(R"(,"envelope_width":{})", ed.envelope_width);
+    if (ed.restriction != "True") extra += R"(,"restriction":)" + json_string(ed.restriction);
+    s += fmt::format(R"({}{{"from":{},"to":{},"length":{},"max_speed":{}{}}})", first ? "" : ",",
                      json_string(m.node(ed.from).name), json_string(m.node(ed.to).name), ed.length,
-                     ed.max_speed);
+                     ed.max_speed, extra);
     first = false;
   }
   s += R"(]},"robots":[)";
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const RobotSpec& r = fleet[i];
-    s += fmt::format(R"({}{{"name":{},"speed":{},"width":{},"type":{},"start":{}}})", i ? "," : "",
-                     json_string(r.name), r.profile.speed, r.profile.width,
-                     json_string(r.profile.type), json_string(m.node(starts[i]).name));
+    std::string attributes;
+    for (const std::string& a : r.profile.attributes)
+      attributes += (attributes.empty() ? "" : ",") + json_string(a);
+    s += fmt::format(
+        R"({}{{"name":{},"speed":{},"width":{},"type":{},"attributes":[{}],"start":{}}})",
+        i ? "," : "", json_string(r.name), r.profile.speed, r.profile.width,
+        json_string(r.profile.type), attributes, json_string(m.node(starts[i]).name));
   }
   s += "]}\n";
   *out_ << s;
