@@ -1,0 +1,120 @@
+// One PBS planning instance in a mid-run state: 10 robots on the default map (414 nodes), and 200
+// robots on a generated farm of about 10,000 nodes. The states are built directly (running the
+// simulator for a while is not possible from outside): robots at random distinct nodes, a third
+// of them on an edge into their node, each with a random distinct free goal; fixed seeds.
+//
+//   build-pbs/bench_pbs --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <deque>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "mrpp/map/default_map.hpp"
+#include "mrpp/map/polytunnel.hpp"
+#include "mrpp/planners/pbs.hpp"
+
+namespace {
+
+using mrpp::NodeId;
+using mrpp::RobotId;
+
+struct State {
+  const mrpp::map::Map* map;
+  mrpp::routing::EdgePermissions perms;
+  mrpp::routing::RobotProfile profile;
+  std::deque<std::string> names;
+  std::vector<mrpp::planning::RobotView> robots;
+
+  State(const mrpp::map::Map& m, std::size_t n, unsigned seed)
+      : map(&m), perms(mrpp::routing::EdgePermissions::all(m)) {
+    std::mt19937 rng(seed);
+    std::vector<NodeId> nodes(m.node_count());
+    for (NodeId v = 0; v < nodes.size(); ++v) nodes[v] = v;
+    std::shuffle(nodes.begin(), nodes.end(), rng);
+    std::vector<char> held(m.node_count(), 0);
+    for (std::size_t i = 0; i < n; ++i) held[nodes[i]] = 1;
+    robots.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      auto& r = robots[i];
+      names.push_back(fmt::format("r{}", i));
+      r.id = static_cast<RobotId>(i);
+      r.name = &names.back();
+      r.profile = &profile;
+      r.permissions = &perms;
+      r.at = nodes[i];
+      r.planned_for_task = rng() % 2 == 0;
+      if (rng() % 3 == 0) {  // on an edge from a free neighbour, half way along
+        for (NodeId nb : m.neighbours(r.at)) {
+          auto e = m.find_edge(nb, r.at);
+          if (held[nb] || !e) continue;
+          r.leaving = nb;
+          held[nb] = 1;
+          r.remaining_length = m.edge(*e).length / 2;
+          r.remaining_time = r.remaining_length / profile.speed;
+          break;
+        }
+      }
+    }
+    std::size_t next = n;
+    for (auto& r : robots) {
+      while (held[nodes[next]]) ++next;
+      r.goal = nodes[next++];
+    }
+  }
+  mrpp::planning::PlanningContext ctx() const { return {map, 0.0, robots}; }
+};
+
+// state.range(0): max_attempts (1: the root candidate alone, i.e. the cost of routing everyone
+// once).
+void run(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots, unsigned seed) {
+  const State s(m, robots, seed);
+  mrpp::planners::PbsPlanner pbs(
+      mrpp::planners::PbsParams{.max_attempts = static_cast<int>(state.range(0))});
+  const auto ctx = s.ctx();
+  for (auto _ : state) benchmark::DoNotOptimize(pbs.plan(ctx));
+  const auto& st = pbs.last_stats();
+  state.counters["nodes"] = static_cast<double>(m.node_count());
+  state.counters["attempts"] = st.attempts;
+  state.counters["conflicts_left"] = st.conflicts;
+  state.counters["made_to_wait"] = static_cast<double>(st.made_to_wait.size());
+  state.counters["fails"] = st.fails;
+  state.counters["unavoidable_fails"] = st.unavoidable_fails;
+}
+
+void BM_pbs_default_map_10_robots(benchmark::State& state) {
+  run(state, mrpp::map::default_map(), 10, 1);
+}
+BENCHMARK(BM_pbs_default_map_10_robots)
+    ->Arg(mrpp::planners::PbsParams{}.max_attempts)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond);
+
+const mrpp::map::Map& big_farm() {
+  static const mrpp::map::Map m = [] {
+    mrpp::map::PolytunnelParams p;
+    p.name = "farm_10k";
+    p.tunnels = 10;
+    p.rows_per_tunnel = 20;
+    p.nodes_per_row = 46;
+    p.row_length = 460.0;
+    return mrpp::map::generate_polytunnel(p);
+  }();
+  return m;
+}
+
+void BM_pbs_farm_10k_200_robots(benchmark::State& state) {
+  run(state, big_farm(), 200, 2);
+}
+BENCHMARK(BM_pbs_farm_10k_200_robots)
+    ->Arg(mrpp::planners::PbsParams{}.max_attempts)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
