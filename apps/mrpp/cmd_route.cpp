@@ -36,7 +36,8 @@ void add_route_command(CLI::App& app) {
       throw Error(
           fmt::format("no route from '{}' to '{}' on map '{}'", opt->from, opt->to, m->name()));
     std::string names;
-    for (NodeId n : r->nodes) names += (names.empty() ? "" : " ") + m->node(n).name;
+    for (NodeId n : r->nodes)
+      names += fmt::format("{}{}", names.empty() ? "" : " ", m->node(n).name);
     fmt::print("route   {}\n", names);
     fmt::print("nodes   {}\n", r->nodes.size());
     fmt::print("length  {:.2f} m\n", r->length);

@@ -20,6 +20,13 @@ namespace {
 
 constexpr double kStuckAtEndS = 300.0;
 
+// Appends `item` to a JSON list under construction, with a comma before all but the first.
+// (Not `s += (i ? "," : "") + item`: GCC 12 warns falsely about that with -Wrestrict.)
+void append_item(std::string& s, std::size_t index, const std::string& item) {
+  if (index) s += ',';
+  s += item;
+}
+
 struct Robot {
   const RobotSpec* spec = nullptr;
   std::size_t profile_class = 0;  // index into the distinct permission masks
@@ -308,7 +315,7 @@ std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) 
   if (!plan.critical.empty()) {
     s += R"(,"critical":[)";
     for (std::size_t i = 0; i < plan.critical.size(); ++i)
-      s += (i ? "," : "") + detail::json_string(nname(plan.critical[i]));
+      append_item(s, i, detail::json_string(nname(plan.critical[i])));
     s += "]";
   }
   // Only the robots whose fragment changed since the last plan event: the viewer carries the
@@ -318,12 +325,17 @@ std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) 
     const std::vector<NodeId>& p = r.path;
     if (p == r.last_traced_path) continue;
     r.last_traced_path = p;
-    frag += (frag.empty() ? "" : ",") + detail::json_string(rname(r)) + ":[";
+    append_item(frag, frag.empty() ? 0 : 1, detail::json_string(rname(r)));
+    frag += ":[";
     for (std::size_t i = 0; i < p.size(); ++i)
-      frag += (i ? "," : "") + detail::json_string(nname(p[i]));
+      append_item(frag, i, detail::json_string(nname(p[i])));
     frag += "]";
   }
-  if (!frag.empty()) s += R"(,"fragments":{)" + frag + "}";
+  if (!frag.empty()) {
+    s += R"(,"fragments":{)";
+    s += frag;
+    s += "}";
+  }
   if (!plan.deadlocks.empty()) {
     s += R"(,"deadlocks":[)";
     for (std::size_t i = 0; i < plan.deadlocks.size(); ++i) {
@@ -332,7 +344,7 @@ std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) 
                        detail::json_string(d.kind),
                        detail::json_string(d.resolution.empty() ? "none" : d.resolution));
       for (std::size_t j = 0; j < d.robots.size(); ++j)
-        s += (j ? "," : "") + detail::json_string(rname(robots_[d.robots[j]]));
+        append_item(s, j, detail::json_string(rname(robots_[d.robots[j]])));
       s += "]}";
     }
     s += "]";
@@ -348,7 +360,7 @@ std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) 
   if (!plan.prioritised.empty()) {
     s += R"(,"prioritised":[)";
     for (std::size_t i = 0; i < plan.prioritised.size(); ++i)
-      s += (i ? "," : "") + detail::json_string(rname(robots_[plan.prioritised[i]]));
+      append_item(s, i, detail::json_string(rname(robots_[plan.prioritised[i]])));
     s += "]";
   }
   if (cfg_.trace_timing) s += fmt::format(R"(,"wall_us":{})", std::llround(wall_us));

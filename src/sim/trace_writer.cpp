@@ -71,7 +71,7 @@ void TraceWriter::header(const map::Map& m, const std::vector<char>& edge_in_tra
     const RobotSpec& r = fleet[i];
     std::string attributes;
     for (const std::string& a : r.profile.attributes)
-      attributes += (attributes.empty() ? "" : ",") + json_string(a);
+      attributes += fmt::format("{}{}", attributes.empty() ? "" : ",", json_string(a));
     s += fmt::format(
         R"({}{{"name":{},"speed":{},"width":{},"type":{},"attributes":[{}],"start":{}}})",
         i ? "," : "", json_string(r.name), r.profile.speed, r.profile.width,
