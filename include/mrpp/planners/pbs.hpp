@@ -30,8 +30,9 @@
 //  - The paper's text calls the search depth-first; its algorithm pops the first candidate and
 //    appends new ones, i.e. first-in first-out (breadth-first). This follows the algorithm by
 //    default; `search=lifo` gives the depth-first reading (the {a before b} child first).
-//  - Space-only, like the rest of the framework: a route blocks all its nodes for its whole
-//    duration (Ma et al. plan in space-time).
+//  - Space-only, as the algorithm's OccupiedNodes and the rest of the framework: a route blocks all
+//    its nodes for its whole duration (the paper's Table I says space-time; Ma et al. plan in
+//    space-time).
 //  - The first conflict (the paper does not say which): the pair whose higher-ranked robot comes
 //    earliest in the candidate's order, then the lower one earliest.
 //  - Spatial deferral (the BasePlanner's deadlock resolution) runs before PBS, as for PP.
