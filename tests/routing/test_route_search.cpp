@@ -28,7 +28,8 @@ Map random_map(std::mt19937& rng, int n) {
   std::uniform_real_distribution<double> pos(0.0, 10.0), speed(0.2, 1.5);
   std::uniform_int_distribution<int> pick(0, n - 1), deg(0, 3);
   MapBuilder b("random");
-  for (int i = 0; i < n; ++i) b.add_node("n" + std::to_string(i), pos(rng), pos(rng));
+  for (int i = 0; i < n; ++i)
+    b.add_node(std::string("n").append(std::to_string(i)), pos(rng), pos(rng));
   std::set<std::pair<int, int>> seen;
   for (int i = 0; i < n; ++i) {
     for (int k = deg(rng); k > 0; --k) {
@@ -36,7 +37,8 @@ Map random_map(std::mt19937& rng, int n) {
       if (j == i || !seen.insert({i, j}).second) continue;
       mrpp::map::EdgeSpec s;
       s.max_speed = speed(rng);
-      b.add_edge("n" + std::to_string(i), "n" + std::to_string(j), s);
+      b.add_edge(std::string("n").append(std::to_string(i)),
+                 std::string("n").append(std::to_string(j)), s);
     }
   }
   return std::move(b).build();
