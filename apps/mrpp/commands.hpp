@@ -16,5 +16,4 @@ void add_planners_command(CLI::App& app);
 void add_experiment_command(CLI::App& app);
 void add_trial_command(CLI::App& app);
 
-
 }  // namespace mrpp::cli
