@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "mid_run_state.hpp"
 #include "mrpp/map/default_map.hpp"
 #include "mrpp/map/polytunnel.hpp"
 #include "mrpp/planners/pbs.hpp"
@@ -23,51 +24,7 @@ namespace {
 using mrpp::NodeId;
 using mrpp::RobotId;
 
-struct State {
-  const mrpp::map::Map* map;
-  mrpp::routing::EdgePermissions perms;
-  mrpp::routing::RobotProfile profile;
-  std::deque<std::string> names;
-  std::vector<mrpp::planning::RobotView> robots;
-
-  State(const mrpp::map::Map& m, std::size_t n, unsigned seed)
-      : map(&m), perms(mrpp::routing::EdgePermissions::all(m)) {
-    std::mt19937 rng(seed);
-    std::vector<NodeId> nodes(m.node_count());
-    for (NodeId v = 0; v < nodes.size(); ++v) nodes[v] = v;
-    std::shuffle(nodes.begin(), nodes.end(), rng);
-    std::vector<char> held(m.node_count(), 0);
-    for (std::size_t i = 0; i < n; ++i) held[nodes[i]] = 1;
-    robots.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      auto& r = robots[i];
-      names.push_back(fmt::format("r{}", i));
-      r.id = static_cast<RobotId>(i);
-      r.name = &names.back();
-      r.profile = &profile;
-      r.permissions = &perms;
-      r.at = nodes[i];
-      r.planned_for_task = rng() % 2 == 0;
-      if (rng() % 3 == 0) {  // on an edge from a free neighbour, half way along
-        for (NodeId nb : m.neighbours(r.at)) {
-          auto e = m.find_edge(nb, r.at);
-          if (held[nb] || !e) continue;
-          r.leaving = nb;
-          held[nb] = 1;
-          r.remaining_length = m.edge(*e).length / 2;
-          r.remaining_time = r.remaining_length / profile.speed;
-          break;
-        }
-      }
-    }
-    std::size_t next = n;
-    for (auto& r : robots) {
-      while (held[nodes[next]]) ++next;
-      r.goal = nodes[next++];
-    }
-  }
-  mrpp::planning::PlanningContext ctx() const { return {map, 0.0, robots}; }
-};
+using State = mrpp::bench::MidRunState;
 
 // state.range(0): max_attempts (1: the root candidate alone, i.e. the cost of routing everyone
 // once).
