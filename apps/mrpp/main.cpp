@@ -5,7 +5,9 @@
 #include "commands.hpp"
 #include "mrpp/core/error.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"mrpp: multi-robot route planning on the topological maps of farms"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "mrpp 0.1.0");
@@ -37,4 +39,16 @@ int main(int argc, char** argv) {
     return 3;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Nothing may escape main: even building the command table could throw.
+  try {
+    return run(argc, argv);
+  } catch (...) {
+    std::fprintf(stderr, "mrpp: internal error\n");
+    return 3;
+  }
 }

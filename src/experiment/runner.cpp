@@ -102,6 +102,7 @@ std::vector<TrialResult> run_experiment(const ExperimentSpec& spec,
   };
   const int n = std::max(1, std::min<int>(spec.jobs, static_cast<int>(trials.size())));
   std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);

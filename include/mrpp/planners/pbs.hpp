@@ -50,6 +50,7 @@ namespace mrpp::planners {
 struct PbsRule {
   RobotId first = kNoRobot;
   RobotId second = kNoRobot;
+  // NOLINTNEXTLINE(modernize-use-nullptr): clang-tidy 14 misreads defaulted comparisons.
   auto operator<=>(const PbsRule&) const = default;
 };
 
