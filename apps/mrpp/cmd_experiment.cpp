@@ -18,6 +18,7 @@
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "output_file.hpp"
+#include "validators.hpp"
 
 namespace mrpp::cli {
 
@@ -36,10 +37,10 @@ void add_grid_options(CLI::App* cmd, GridOptions& g) {
   cmd->add_option("--seeds", g.seeds, "seeds, e.g. 1-10")->capture_default_str();
   cmd->add_option("--duration", g.duration, "simulated seconds per trial")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--speed", g.speed, "robot speed, m/s")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
 }
 
 experiment::ExperimentSpec make_spec(const GridOptions& g) {
@@ -108,7 +109,7 @@ void add_experiment_command(CLI::App& app) {
   add_grid_options(cmd, opt->grid);
   cmd->add_option("--jobs", opt->jobs, "trials run at once")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
   cmd->add_flag("--no-plots", opt->no_plots, "skip the figures");
   cmd->add_option("--emit-jobs", opt->emit_jobs,
@@ -171,14 +172,14 @@ void add_trial_command(CLI::App& app) {
       app.add_subcommand("trial", "Run one experiment trial and write its result as JSON");
   cmd->add_option("--map", opt->grid.map_file, "map file (default: the embedded default map)");
   cmd->add_option("--planner", opt->planner, "planner name")->required();
-  cmd->add_option("--robots", opt->robots, "fleet size")->required()->check(CLI::PositiveNumber);
+  cmd->add_option("--robots", opt->robots, "fleet size")->required()->check(positive_number());
   cmd->add_option("--seed", opt->seed, "seed")->required();
   cmd->add_option("--duration", opt->grid.duration, "simulated seconds")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--speed", opt->grid.speed, "robot speed, m/s")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--out", opt->out, "trial JSON file to write")->required();
   cmd->callback([opt] {
     experiment::ExperimentSpec spec;

@@ -5,6 +5,7 @@
 #include "map_loading.hpp"
 #include "mrpp/core/error.hpp"
 #include "mrpp/routing/route_search.hpp"
+#include "validators.hpp"
 
 namespace mrpp::cli {
 
@@ -20,7 +21,7 @@ void add_route_command(CLI::App& app) {
   cmd->add_option("TO", opt->to, "goal node name")->required();
   cmd->add_option("--speed", opt->speed, "robot speed, m/s")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--by", opt->by, "cost to minimise")
       ->capture_default_str()
       ->check(CLI::IsMember({"distance", "time"}));

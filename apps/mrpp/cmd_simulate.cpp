@@ -11,6 +11,7 @@
 #include "mrpp/sim/simulator.hpp"
 #include "mrpp/viewer/replay.hpp"
 #include "output_file.hpp"
+#include "validators.hpp"
 
 namespace mrpp::cli {
 
@@ -73,23 +74,23 @@ void add_simulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--robots", opt->robots, "number of identical robots")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--fleet", opt->fleet_file,
                   "fleet file (YAML/JSON list of robots: name, speed, width, type, start)");
   cmd->add_option("--speed", opt->speed, "robot speed for --robots, m/s")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--width", opt->width, "robot footprint width for --robots, m")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--duration", opt->duration, "simulated seconds")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--seed", opt->seed, "random seed (starts and tasks)")->capture_default_str();
   cmd->add_option("--replan-interval", opt->replan,
                   "s between planning instances while a robot waits")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--param", opt->params, "planner parameter NAME=VALUE (repeatable)");
   cmd->add_option("--trace", opt->trace, "write the mrpp-trace/1 JSON Lines trace here");
   cmd->add_flag("--trace-timing", opt->timing, "record planning compute times in the trace");
