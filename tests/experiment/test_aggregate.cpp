@@ -23,8 +23,12 @@
 #include "mrpp/experiment/aggregate.hpp"
 #include "mrpp/experiment/planner_names.hpp"
 #include "mrpp/experiment/trials.hpp"
+#include "support/temp_files.hpp"
 
 namespace mrpp::experiment {
+using mrpp::test::read_text;
+using mrpp::test::TempDir;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -51,31 +55,6 @@ const RelativeThroughput& cell(const Summary& s, const std::string& planner, int
     if (r.planner == planner && r.robots == robots) return r;
   }
   throw std::runtime_error("no cell " + planner);
-}
-
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("mrpp_test_aggregate_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 void write_file(const fs::path& p, const std::string& text) {
@@ -414,7 +393,7 @@ TEST(Figures, ScriptDrawsSixNonEmptyFiles) {
   if (!python_has_matplotlib()) {
     GTEST_SKIP() << "/usr/bin/python3 lacks matplotlib (apt-get install -y python3-matplotlib)";
   }
-  TempDir dir("figures");
+  TempDir dir("aggregate", "figures");
   std::vector<TrialResult> t;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     for (int robots = 5; robots <= 7; ++robots) {
@@ -437,7 +416,7 @@ TEST(Figures, ScriptDrawsSixNonEmptyFiles) {
 }
 
 TEST(Figures, MissingPythonOrMatplotlibIsAClearError) {
-  TempDir dir("nopython");
+  TempDir dir("aggregate", "nopython");
   try {
     draw_figures(dir.path() / "trials.csv", dir.path(), "/nonexistent/python3");
     FAIL() << "no error";
@@ -461,7 +440,7 @@ TEST(Figures, MissingPythonOrMatplotlibIsAClearError) {
 }
 
 TEST(Figures, ScriptReportsBadCsvWithItsLine) {
-  TempDir dir("badcsv");
+  TempDir dir("aggregate", "badcsv");
   write_file(dir.path() / "trials.csv",
              "map,planner,robots,seed,duration_s,throughput,poe_avg\nm,pbs,five,1,3600,5,1.1\n");
   try {
@@ -484,7 +463,7 @@ void write_runs(const fs::path& runs) {
 }
 
 TEST(AggregateCommand, MergesTrialFilesIntoCsvAndSummaries) {
-  TempDir dir("cli");
+  TempDir dir("aggregate", "cli");
   write_runs(dir.path() / "runs");
   const fs::path out = dir.path() / "out";
   const RunResult r =
@@ -515,7 +494,7 @@ TEST(AggregateCommand, MergesTrialFilesIntoCsvAndSummaries) {
 }
 
 TEST(AggregateCommand, DefaultOutputIsTheFirstDirAndRerunsDoNotReadTheirOutput) {
-  TempDir dir("rerun");
+  TempDir dir("aggregate", "rerun");
   write_runs(dir.path());
   ASSERT_EQ(run(dir.path().string() + " --no-plots").code, 0);
   ASSERT_TRUE(fs::exists(dir.path() / "trials.csv"));
@@ -525,7 +504,7 @@ TEST(AggregateCommand, DefaultOutputIsTheFirstDirAndRerunsDoNotReadTheirOutput) 
 }
 
 TEST(AggregateCommand, MergesCsvFromAnotherMachineWithJsonFiles) {
-  TempDir dir("merge");
+  TempDir dir("aggregate", "merge");
   write_runs(dir.path() / "a");
   {
     fs::create_directories(dir.path() / "b");
@@ -542,7 +521,7 @@ TEST(AggregateCommand, MergesCsvFromAnotherMachineWithJsonFiles) {
 }
 
 TEST(AggregateCommand, DuplicateTrialIsAnErrorNamingBothFilesAndWritesNothing) {
-  TempDir dir("dupcli");
+  TempDir dir("aggregate", "dupcli");
   write_runs(dir.path() / "runs");
   write_trial_json(dir.path() / "runs" / "again.json", trial("pbs", 5, 2, 61, 1.4));
   const fs::path out = dir.path() / "out";
@@ -559,7 +538,7 @@ TEST(AggregateCommand, DuplicateTrialIsAnErrorNamingBothFilesAndWritesNothing) {
 }
 
 TEST(AggregateCommand, NoTrialsIsAnError) {
-  TempDir dir("empty");
+  TempDir dir("aggregate", "empty");
   const RunResult r = run(dir.path().string() + " --no-plots");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("no trials found"), std::string::npos) << r.output;
@@ -569,7 +548,7 @@ TEST(AggregateCommand, WritesTheFiguresToo) {
   if (!python_has_matplotlib()) {
     GTEST_SKIP() << "/usr/bin/python3 lacks matplotlib (apt-get install -y python3-matplotlib)";
   }
-  TempDir dir("cliplots");
+  TempDir dir("aggregate", "cliplots");
   write_runs(dir.path() / "runs");
   const fs::path out = dir.path() / "out";
   const RunResult r = run((dir.path() / "runs").string() + " --out " + out.string());

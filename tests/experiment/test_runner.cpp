@@ -12,6 +12,7 @@
 #include "mrpp/experiment/aggregate.hpp"
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/map/default_map.hpp"
+#include "support/temp_files.hpp"
 
 namespace fs = std::filesystem;
 using mrpp::experiment::ExperimentSpec;
@@ -42,13 +43,6 @@ fs::path fresh_dir(const std::string& name) {
 
 int run(const std::string& cmd) {
   return std::system(cmd.c_str());
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 }  // namespace
@@ -125,7 +119,7 @@ TEST(RunnerCli, EmitJobsThenAggregateMatchesADirectRun) {
   ASSERT_EQ(run(bin + " experiment" + grid + " --emit-jobs " + jobs.string() + " --out " +
                 (dir / "emitted").string() + " >/dev/null"),
             0);
-  const std::string lines = slurp(jobs);
+  const std::string lines = mrpp::test::read_text(jobs);
   EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 8);
   // GNU parallel if the machine has it (the set-up script installs it), else the shell.
   const bool have_parallel = run("command -v parallel >/dev/null 2>&1") == 0;
@@ -162,7 +156,7 @@ TEST(RunnerCli, BadGridGivesOneLineAndExitTwo) {
   const int rc = run(std::string(MRPP_BINARY) + " experiment --robots 5-x --out " +
                      (dir / "o").string() + " 2>" + out + " >/dev/null");
   EXPECT_EQ(WEXITSTATUS(rc), 2);
-  const std::string err = slurp(out);
+  const std::string err = mrpp::test::read_text(out);
   EXPECT_NE(err.find("--robots"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   EXPECT_FALSE(fs::exists(dir / "o"));

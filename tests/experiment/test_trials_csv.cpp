@@ -18,8 +18,12 @@
 
 #include "mrpp/core/error.hpp"
 #include "mrpp/experiment/trials.hpp"
+#include "support/temp_files.hpp"
 
 namespace mrpp::experiment {
+using mrpp::test::read_text;
+using mrpp::test::TempDir;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -89,27 +93,6 @@ std::string csv_error(const std::string& text) {
   }
   return "(no error)";
 }
-
-/// A fresh, empty folder under the system temp directory, removed at scope exit.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("mrpp_test_trials_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 void write_file(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -298,7 +281,7 @@ TEST(TrialJson, StrictErrorsNameSourceAndKey) {
 // ---- collect_trials ------------------------------------------------------------------------
 
 TEST(CollectTrials, FindsJsonAndCsvRecursivelySkippingHiddenAndOtherJson) {
-  TempDir dir("collect");
+  TempDir dir("trials", "collect");
   TrialResult a = sample_trial();
   TrialResult b = sample_trial();
   b.seed = 43;
@@ -333,7 +316,7 @@ TEST(CollectTrials, FindsJsonAndCsvRecursivelySkippingHiddenAndOtherJson) {
 }
 
 TEST(CollectTrials, DuplicateTrialNamesBothFiles) {
-  TempDir dir("dup");
+  TempDir dir("trials", "dup");
   const TrialResult a = sample_trial();
   write_file(dir.path() / "a.json", trial_json_text(a));
   std::ostringstream csv;
@@ -355,7 +338,7 @@ TEST(CollectTrials, DuplicateTrialNamesBothFiles) {
 }
 
 TEST(CollectTrials, BrokenFilesAndMissingInputsAreErrors) {
-  TempDir dir("broken");
+  TempDir dir("trials", "broken");
   write_file(dir.path() / "t.json", "{ \"format\": ");
   try {
     collect_trials({dir.path()});
