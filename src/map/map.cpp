@@ -80,6 +80,13 @@ void Map::derive() {
     if (ed.reverse == kNoEdge || ed.reverse > e) total_undirected_length_ += ed.length;
     max_edge_speed_ = std::max(max_edge_speed_, ed.max_speed);
   }
+  arcs_.reserve(out_ids_.size());
+  for (EdgeId e : out_ids_) {
+    const Edge& ed = edges_[e];
+    arcs_.push_back({ed.to, e, ed.length, ed.max_speed});
+  }
+  positions_.reserve(n);
+  for (const Node& nd : nodes_) positions_.push_back({nd.x, nd.y});
 
   // Undirected neighbours.
   std::vector<std::vector<NodeId>> nb(n);

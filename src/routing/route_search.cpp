@@ -5,12 +5,7 @@
 
 namespace mrpp::routing {
 
-RouteSearch::RouteSearch(const map::Map& m)
-    : map_(&m),
-      g_(m.node_count(), 0.0),
-      parent_(m.node_count(), kNoNode),
-      stamp_(m.node_count(), 0),
-      closed_(m.node_count(), 0) {}
+RouteSearch::RouteSearch(const map::Map& m) : map_(&m), labels_(m.node_count()) {}
 
 std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
                                            const SearchOptions& options) {
@@ -19,17 +14,16 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
   if (start >= m.node_count() || goal >= m.node_count()) return std::nullopt;
   if (options.blocked && goal != start && options.blocked->contains(goal)) return std::nullopt;
   if (++generation_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    std::fill(closed_.begin(), closed_.end(), 0);
+    for (Label& l : labels_) l.seen = l.closed = 0;
     generation_ = 1;
   }
   const bool by_time = options.metric == CostMetric::kTime;
   // Admissible: straight line at the fastest speed any edge allows this robot.
   const double h_speed = by_time ? std::min(options.speed, m.max_edge_speed()) : 1.0;
-  const map::Node& gn = m.node(goal);
+  const map::Point gp = m.position(goal);
   auto h = [&](NodeId n) {
-    const map::Node& a = m.node(n);
-    const double dx = a.x - gn.x, dy = a.y - gn.y;  // sqrt, not hypot: this is the hot loop
+    const map::Point& a = m.position(n);
+    const double dx = a.x - gp.x, dy = a.y - gp.y;  // sqrt, not hypot: this is the hot loop
     return std::sqrt(dx * dx + dy * dy) / h_speed;
   };
   // Min-heap on f, ties broken by larger g (deeper first), then node id: deterministic.
@@ -38,10 +32,10 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     if (a.g != b.g) return a.g < b.g;
     return a.node > b.node;
   };
+  const EdgePermissions* permissions = options.permissions;
+  const NodeSet* blocked = options.blocked;
   heap_.clear();
-  stamp_[start] = generation_;
-  g_[start] = 0.0;
-  parent_[start] = kNoNode;
+  labels_[start] = {0.0, kNoNode, generation_, 0};
   heap_.push_back({h(start), 0.0, start});
   bool found = false;
   while (!heap_.empty()) {
@@ -49,25 +43,25 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     const QueueItem item = heap_.back();
     heap_.pop_back();
     const NodeId u = item.node;
-    if (closed_[u] == generation_ || item.g > g_[u]) continue;
-    closed_[u] = generation_;
+    Label& lu = labels_[u];
+    if (lu.closed == generation_ || item.g > lu.g) continue;
+    lu.closed = generation_;
     ++expanded_;
     if (u == goal) {
       found = true;
       break;
     }
-    for (EdgeId e : m.out_edges(u)) {
-      if (options.permissions && !options.permissions->allows(e)) continue;
-      const map::Edge& ed = m.edge(e);
-      const NodeId v = ed.to;
-      if (options.blocked && options.blocked->contains(v)) continue;
-      if (closed_[v] == generation_) continue;
-      const double cost = by_time ? traversal_time(ed, options.speed) : ed.length;
+    for (const map::Arc& arc : m.arcs(u)) {
+      if (permissions && !permissions->allows(arc.edge)) continue;
+      const NodeId v = arc.to;
+      if (blocked && blocked->contains(v)) continue;
+      Label& lv = labels_[v];
+      if (lv.closed == generation_) continue;
+      const double cost =
+          by_time ? arc.length / std::min(options.speed, arc.max_speed) : arc.length;
       const double ng = item.g + cost;
-      if (stamp_[v] != generation_ || ng < g_[v]) {
-        stamp_[v] = generation_;
-        g_[v] = ng;
-        parent_[v] = u;
+      if (lv.seen != generation_ || ng < lv.g) {
+        lv = {ng, u, generation_, 0};
         heap_.push_back({ng + h(v), ng, v});
         std::push_heap(heap_.begin(), heap_.end(), worse);
       }
@@ -75,7 +69,7 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
   }
   if (!found) return std::nullopt;
   Route r;
-  for (NodeId n = goal; n != kNoNode; n = parent_[n]) r.nodes.push_back(n);
+  for (NodeId n = goal; n != kNoNode; n = labels_[n].parent) r.nodes.push_back(n);
   std::reverse(r.nodes.begin(), r.nodes.end());
   for (std::size_t i = 1; i < r.nodes.size(); ++i) {
     const map::Edge& ed = m.edge(*m.find_edge(r.nodes[i - 1], r.nodes[i]));

@@ -48,6 +48,19 @@ struct Corridor {
   double length = 0.0;  ///< metres, along the chain between end_a and end_b
 };
 
+/// An out-edge as route search reads it: the fields of the hot loop, packed together in
+/// out_edges order (the full Edge is over 100 bytes and mostly strings).
+struct Arc {
+  NodeId to = kNoNode;
+  EdgeId edge = kNoEdge;
+  double length = 0.0;
+  double max_speed = 0.0;
+};
+
+struct Point {
+  double x = 0.0, y = 0.0;
+};
+
 class MapBuilder;
 
 class Map {
@@ -69,6 +82,12 @@ class Map {
 
   std::span<const EdgeId> out_edges(NodeId n) const;
   std::span<const EdgeId> in_edges(NodeId n) const;
+  /// out_edges(n) as packed arcs, same order.
+  std::span<const Arc> arcs(NodeId n) const {
+    return {arcs_.data() + out_begin_[n], arcs_.data() + out_begin_[n + 1]};
+  }
+  /// Node poses packed (node(n).x, node(n).y).
+  const Point& position(NodeId n) const { return positions_[n]; }
   /// Number of distinct neighbours, ignoring direction.
   int undirected_degree(NodeId n) const { return degree_[n]; }
   /// Distinct neighbours, ignoring direction, sorted by id.
@@ -106,6 +125,8 @@ class Map {
   std::vector<std::uint32_t> out_begin_, in_begin_, nb_begin_, cross_begin_;
   std::vector<EdgeId> out_ids_, in_ids_, cross_ids_;
   std::vector<NodeId> nb_ids_;
+  std::vector<Arc> arcs_;
+  std::vector<Point> positions_;
   std::vector<int> degree_;
   std::vector<char> articulation_;
   std::vector<NodeId> articulation_list_;

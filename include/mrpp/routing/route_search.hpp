@@ -48,10 +48,15 @@ class RouteSearch {
 
  private:
   const map::Map* map_;
-  std::vector<double> g_;
-  std::vector<NodeId> parent_;
-  std::vector<std::uint32_t> stamp_;  // g_/parent_ valid only where stamp_ == generation_
-  std::vector<std::uint32_t> closed_;
+  // One record per node, packed for the hot loop: g and parent are valid only where
+  // seen == generation_, and the node is closed where closed == generation_.
+  struct Label {
+    double g = 0.0;
+    NodeId parent = kNoNode;
+    std::uint32_t seen = 0;
+    std::uint32_t closed = 0;
+  };
+  std::vector<Label> labels_;
   std::uint32_t generation_ = 0;
   struct QueueItem {
     double f, g;
