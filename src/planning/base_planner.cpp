@@ -15,6 +15,7 @@ Plan BasePlanner::plan(const PlanningContext& ctx) {
   deferral_.update(ctx, holder_, *search_, effective_, deferral_reserved_, plan);
   const PlanningContext effective{ctx.map, ctx.time, effective_};
   ctx_ = &effective;
+  pieces_ready_ = false;  // the reserved nodes are known only now
   plan_core(effective, plan);
   ctx_ = nullptr;
   return plan;
@@ -22,6 +23,7 @@ Plan BasePlanner::plan(const PlanningContext& ctx) {
 
 void BasePlanner::begin_instance(const PlanningContext& ctx) {
   ctx_ = &ctx;
+  pieces_ready_ = false;
   const map::Map& m = *ctx.map;
   if (sized_for_ != &m || holder_.size() != m.node_count()) {
     sized_for_ = &m;
@@ -106,12 +108,54 @@ std::optional<routing::Route> BasePlanner::route_for_active(const RobotView& r,
     route.length = routing::route_length(map(), route.nodes);
     return route;
   }
+  if (blocked == &held_ && !may_reach(r)) return std::nullopt;
   routing::SearchOptions so;
   so.metric = routing::CostMetric::kDistance;
   so.speed = r.speed();
   so.permissions = r.permissions;
   so.blocked = blocked;
   return search_->shortest(r.at, r.goal, so);
+}
+
+bool BasePlanner::may_reach(const RobotView& r) {
+  const map::Map& m = map();
+  if (!pieces_ready_) label_free_pieces();
+  if (r.goal == r.at || r.goal == r.leaving) return true;
+  const std::int32_t goal_piece = piece_[r.goal];
+  if (goal_piece < 0) return false;  // held by another robot or reserved: blocked for r
+  // Any route leaves r's own nodes into a piece next to them, and stays in it.
+  for (NodeId own : {r.at, r.leaving}) {
+    if (own == kNoNode) continue;
+    for (NodeId nb : m.neighbours(own)) {
+      if (piece_[nb] == goal_piece) return true;
+    }
+  }
+  return false;
+}
+
+void BasePlanner::label_free_pieces() {
+  const map::Map& m = map();
+  pieces_ready_ = true;
+  piece_.assign(m.node_count(), -1);
+  if (sealed_.capacity() != m.node_count()) sealed_.resize(m.node_count());
+  sealed_.clear();
+  for (NodeId n : held_list_) sealed_.insert(n);
+  for (NodeId n : deferral_reserved_) sealed_.insert(n);
+  std::int32_t pieces = 0;
+  std::vector<NodeId>& queue = piece_queue_;
+  for (NodeId s = 0; s < m.node_count(); ++s) {
+    if (piece_[s] >= 0 || sealed_.contains(s)) continue;
+    queue.assign(1, s);
+    piece_[s] = pieces;
+    for (std::size_t i = 0; i < queue.size(); ++i) {
+      for (NodeId v : m.neighbours(queue[i])) {
+        if (piece_[v] >= 0 || sealed_.contains(v)) continue;
+        piece_[v] = pieces;
+        queue.push_back(v);
+      }
+    }
+    ++pieces;
+  }
 }
 
 const routing::NodeSet& BasePlanner::held_by_others(RobotId self, std::span<const NodeId> extra) {

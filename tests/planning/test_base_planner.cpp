@@ -8,12 +8,15 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "mrpp/map/polytunnel.hpp"
 #include "mrpp/planning/base_planner.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
+#include "mrpp/routing/route_search.hpp"
 #include "support/ascii_map.hpp"
 
 namespace {
@@ -36,6 +39,8 @@ class ExposedPlanner : public BasePlanner {
   using BasePlanner::distance_to_goal;
   using BasePlanner::get_groups;
   using BasePlanner::get_priorities;
+  using BasePlanner::held_by_others;
+  using BasePlanner::route_for_active;
 
  protected:
   void plan_core(const PlanningContext&, mrpp::planning::Plan&) override {}
@@ -129,6 +134,61 @@ TEST(BasePlannerGroups, AllowRouting) {
   EXPECT_FALSE(p.allow_routing(ctx.robots[0]));
   EXPECT_FALSE(p.allow_routing(ctx.robots[1]));
   EXPECT_TRUE(p.allow_routing(ctx.robots[2]));
+}
+
+TEST(BasePlannerRouteForActive, SkippingUnreachableGoalsNeverLosesARoute) {
+  // route_for_active skips the search when the robot's goal lies in no piece of free space next
+  // to it. Crowded small farms (dead-end rows: many goals cut off) must give exactly what a plain
+  // search over the same filtered map gives, route or none, and the same length.
+  mrpp::map::PolytunnelParams pp;
+  pp.tunnels = 2;
+  pp.rows_per_tunnel = 4;
+  pp.nodes_per_row = 6;
+  const auto m = mrpp::map::generate_polytunnel(pp);
+  int compared = 0, unreachable = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    std::mt19937 rng(seed);
+    std::vector<NodeId> nodes(m.node_count());
+    for (NodeId v = 0; v < nodes.size(); ++v) nodes[v] = v;
+    std::shuffle(nodes.begin(), nodes.end(), rng);
+    Fleet f(m);
+    const std::size_t robots = 12;
+    for (std::size_t i = 0; i < robots; ++i) {
+      RobotView& r = f.add(std::string("r").append(std::to_string(i)), m.node(nodes[i]).name,
+                           m.node(nodes[robots + i]).name);
+      if (i % 3 == 0) {  // on an edge from a neighbour nobody holds
+        for (NodeId nb : m.neighbours(r.at)) {
+          if (std::find(nodes.begin(), nodes.begin() + 2 * robots, nb) !=
+              nodes.begin() + 2 * robots)
+            continue;
+          if (!m.find_edge(nb, r.at)) continue;
+          r.leaving = nb;
+          break;
+        }
+      }
+    }
+    ExposedPlanner p;
+    const auto ctx = f.context();
+    p.begin_instance(ctx);
+    mrpp::routing::RouteSearch plain(m);
+    for (const RobotView& r : ctx.robots) {
+      const auto& blocked = p.held_by_others(r.id);
+      mrpp::routing::SearchOptions so;
+      so.permissions = r.permissions;
+      so.blocked = &blocked;
+      const auto want = plain.shortest(r.at, r.goal, so);
+      const auto got = p.route_for_active(r, &p.held_by_others(r.id));
+      ASSERT_EQ(got.has_value(), want.has_value()) << "seed " << seed << " robot " << r.id;
+      ++compared;
+      if (!want) {
+        ++unreachable;
+        continue;
+      }
+      EXPECT_NEAR(got->length, want->length, 1e-9);
+    }
+  }
+  EXPECT_EQ(compared, 40 * 12);
+  EXPECT_GT(unreachable, 20);  // the sample must exercise the skip, not only open farms
 }
 
 // ---- GetPriorities ------------------------------------------------------------------------------

@@ -101,6 +101,18 @@ class BasePlanner : public Planner {
   std::size_t optimal_route_from(const RobotView& r);
   std::vector<OptimalRoute> optimal_;
   std::vector<double> goal_distance_;  // NaN until computed this instance
+
+  /// False when r's goal lies in no piece of free space next to r, so that no filtered map built
+  /// by held_by_others (each removes at least every node held by others or reserved) joins them
+  /// and a search would only exhaust what r can reach. True means: search.
+  bool may_reach(const RobotView& r);
+  /// Labels the weakly connected pieces of the map without the held and reserved nodes (-1 on
+  /// those), once per instance and only when a filtered search is first needed.
+  void label_free_pieces();
+  bool pieces_ready_ = false;
+  std::vector<std::int32_t> piece_;
+  std::vector<NodeId> piece_queue_;
+  routing::NodeSet sealed_;
   std::vector<std::size_t> name_rank_;
   DeferralResolver deferral_;
   std::vector<RobotView> effective_;
