@@ -7,10 +7,23 @@ namespace mrpp::routing {
 
 RouteSearch::RouteSearch(const map::Map& m) : map_(&m), labels_(m.node_count()) {}
 
+RouteSearch::Continuation RouteSearch::continuation(NodeId prev, NodeId cur,
+                                                    const SearchOptions& options) const {
+  Continuation c;
+  for (const map::Arc& arc : map_->arcs(cur)) {
+    if (arc.to == prev) continue;
+    if (options.permissions && !options.permissions->allows(arc.edge)) continue;
+    if (options.blocked && options.blocked->contains(arc.to)) continue;
+    if (++c.count > 1) break;
+    c.arc = &arc;
+  }
+  return c;
+}
+
 std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
                                            const SearchOptions& options) {
   const map::Map& m = *map_;
-  expanded_ = 0;
+  expanded_ = skipped_ = 0;
   if (start >= m.node_count() || goal >= m.node_count()) return std::nullopt;
   if (options.blocked && goal != start && options.blocked->contains(goal)) return std::nullopt;
   if (++generation_ == 0) {
@@ -18,6 +31,9 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     generation_ = 1;
   }
   const bool by_time = options.metric == CostMetric::kTime;
+  auto cost_of = [&](const map::Arc& arc) {
+    return by_time ? arc.length / std::min(options.speed, arc.max_speed) : arc.length;
+  };
   // Admissible: straight line at the fastest speed any edge allows this robot.
   const double h_speed = by_time ? std::min(options.speed, m.max_edge_speed()) : 1.0;
   const map::Point gp = m.position(goal);
@@ -32,10 +48,8 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     if (a.g != b.g) return a.g < b.g;
     return a.node > b.node;
   };
-  const EdgePermissions* permissions = options.permissions;
-  const NodeSet* blocked = options.blocked;
   heap_.clear();
-  labels_[start] = {0.0, kNoNode, generation_, 0};
+  labels_[start] = {0.0, kNoNode, kNoNode, generation_, 0};
   heap_.push_back({h(start), 0.0, start});
   bool found = false;
   while (!heap_.empty()) {
@@ -52,24 +66,58 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       break;
     }
     for (const map::Arc& arc : m.arcs(u)) {
-      if (permissions && !permissions->allows(arc.edge)) continue;
-      const NodeId v = arc.to;
-      if (blocked && blocked->contains(v)) continue;
-      Label& lv = labels_[v];
-      if (lv.closed == generation_) continue;
-      const double cost =
-          by_time ? arc.length / std::min(options.speed, arc.max_speed) : arc.length;
-      const double ng = item.g + cost;
+      if (options.permissions && !options.permissions->allows(arc.edge)) continue;
+      if (options.blocked && options.blocked->contains(arc.to)) continue;
+      // Walk on while the way has a single continuation (a row, a stretch of headland): a
+      // shortest route must take it, so only the node where the way branches, ends or meets
+      // the goal gets a label. Dead ends without the goal are dropped; so are walks that meet
+      // a closed node (its label was final and already expanded) or go round a one-way loop.
+      NodeId prev = u, cur = arc.to;
+      double ng = item.g + cost_of(arc);
+      bool keep = true;
+      for (std::size_t steps = 0;; ++steps) {
+        if (labels_[cur].closed == generation_ || steps > m.node_count()) {
+          keep = false;
+          break;
+        }
+        if (cur == goal) break;
+        const Continuation next = continuation(prev, cur, options);
+        if (next.count != 1) {
+          keep = next.count > 1;
+          break;
+        }
+        ++skipped_;
+        ng += cost_of(*next.arc);
+        prev = cur;
+        cur = next.arc->to;
+      }
+      if (!keep) continue;
+      Label& lv = labels_[cur];
       if (lv.seen != generation_ || ng < lv.g) {
-        lv = {ng, u, generation_, 0};
-        heap_.push_back({ng + h(v), ng, v});
+        lv = {ng, u, arc.to, generation_, 0};
+        heap_.push_back({ng + h(cur), ng, cur});
         std::push_heap(heap_.begin(), heap_.end(), worse);
       }
     }
   }
   if (!found) return std::nullopt;
+  // Back from the goal label by label; each label's way from its parent is walked again
+  // forwards from its first step (the walk is determined by the same rules).
   Route r;
-  for (NodeId n = goal; n != kNoNode; n = labels_[n].parent) r.nodes.push_back(n);
+  for (NodeId n = goal; labels_[n].parent != kNoNode; n = labels_[n].parent) {
+    const Label& l = labels_[n];
+    segment_.clear();
+    NodeId prev = l.parent, cur = l.first_step;
+    while (cur != n) {
+      segment_.push_back(cur);
+      const map::Arc* next = continuation(prev, cur, options).arc;
+      prev = cur;
+      cur = next->to;
+    }
+    r.nodes.push_back(n);
+    r.nodes.insert(r.nodes.end(), segment_.rbegin(), segment_.rend());
+  }
+  r.nodes.push_back(start);
   std::reverse(r.nodes.begin(), r.nodes.end());
   for (std::size_t i = 1; i < r.nodes.size(); ++i) {
     const map::Edge& ed = m.edge(*m.find_edge(r.nodes[i - 1], r.nodes[i]));

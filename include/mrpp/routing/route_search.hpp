@@ -3,6 +3,10 @@
 // heuristic, by distance or by travel time, over a robot's permissible sub-graph minus a set of
 // blocked nodes. Search state lives in the RouteSearch object, never in the map, so each thread
 // (or planner) owns one and many share a map.
+// Corridors are walked, not searched: where a way has a single continuation (farm rows, most
+// headland) the search follows it without labelling or queueing its nodes, and labels only the
+// nodes where ways branch, end or reach the goal. Costs stay exact; on farm maps this cuts the
+// queue work several-fold (docs/planners.md, "Route search").
 
 #include <limits>
 #include <optional>
@@ -43,8 +47,10 @@ class RouteSearch {
   /// the one-node route.
   std::optional<Route> shortest(NodeId start, NodeId goal, const SearchOptions& options = {});
 
-  /// Number of nodes expanded by the last search (for benchmarks and tests).
+  /// Number of nodes the last search labelled and expanded (for benchmarks and tests).
   std::size_t last_expanded() const { return expanded_; }
+  /// Number of nodes the last search walked through without a label (corridor interiors).
+  std::size_t last_skipped() const { return skipped_; }
 
  private:
   const map::Map* map_;
@@ -52,10 +58,20 @@ class RouteSearch {
   // seen == generation_, and the node is closed where closed == generation_.
   struct Label {
     double g = 0.0;
-    NodeId parent = kNoNode;
+    NodeId parent = kNoNode;      ///< the label this node's way was walked from
+    NodeId first_step = kNoNode;  ///< the first node of that way after the parent
     std::uint32_t seen = 0;
     std::uint32_t closed = 0;
   };
+  /// The arcs a route entering `cur` from `prev` may take next: allowed, to unblocked nodes, not
+  /// straight back. `arc` is the first of them; `count` stops at 2.
+  struct Continuation {
+    int count = 0;
+    const map::Arc* arc = nullptr;
+  };
+  Continuation continuation(NodeId prev, NodeId cur, const SearchOptions& options) const;
+  std::vector<NodeId> segment_;
+  std::size_t skipped_ = 0;
   std::vector<Label> labels_;
   std::uint32_t generation_ = 0;
   struct QueueItem {
