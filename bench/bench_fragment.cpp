@@ -43,8 +43,8 @@ struct State : mrpp::bench::MidRunState {
   /// enters a node another robot holds (searched again at every instance, warm cache or not),
   /// and the nodes A* expands for those filtered searches and for all empty-map ones.
   struct SearchLoad {
-    double blocked = 0, unreachable = 0, expanded_filtered = 0, expanded_unreachable = 0,
-           expanded_empty = 0;
+    double blocked = 0, unreachable = 0, expanded_filtered = 0, walked_filtered = 0,
+           expanded_unreachable = 0, expanded_empty = 0;
   };
   SearchLoad search_load() const {
     SearchLoad load;
@@ -69,6 +69,7 @@ struct State : mrpp::bench::MidRunState {
       so.blocked = &held;
       const bool found = rs.shortest(r.at, r.goal, so).has_value();
       load.expanded_filtered += static_cast<double>(rs.last_expanded());
+      load.walked_filtered += static_cast<double>(rs.last_skipped());
       if (!found) {
         ++load.unreachable;
         load.expanded_unreachable += static_cast<double>(rs.last_expanded());
@@ -98,6 +99,7 @@ void report(benchmark::State& state, const mrpp::map::Map& m, const State& s,
   state.counters["blocked_routes"] = load.blocked;
   state.counters["expanded_filtered"] = load.expanded_filtered;
   state.counters["unreachable"] = load.unreachable;
+  state.counters["walked_filtered"] = load.walked_filtered;
   state.counters["expanded_unreachable"] = load.expanded_unreachable;
   state.counters["expanded_empty"] = load.expanded_empty;
 }

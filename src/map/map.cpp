@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <unordered_set>
 
 #include "map/geometry.hpp"
@@ -39,6 +40,17 @@ std::span<const NodeId> Map::neighbours(NodeId n) const {
 }
 std::span<const EdgeId> Map::crossing_edges(EdgeId e) const {
   return {cross_ids_.data() + cross_begin_[e], cross_ids_.data() + cross_begin_[e + 1]};
+}
+
+struct Map::LazyLandmarks {
+  std::once_flag once;
+  std::optional<Landmarks> value;
+};
+
+const Landmarks& Map::landmarks() const {
+  // Eight landmarks: measured on farm maps, more add lookup cost per node for little gain.
+  std::call_once(landmarks_->once, [&] { landmarks_->value.emplace(*this, 8); });
+  return *landmarks_->value;
 }
 
 double Map::distance(NodeId a, NodeId b) const {
@@ -87,6 +99,7 @@ void Map::derive() {
   }
   positions_.reserve(n);
   for (const Node& nd : nodes_) positions_.push_back({nd.x, nd.y});
+  landmarks_ = std::make_shared<LazyLandmarks>();
 
   // Undirected neighbours.
   std::vector<std::vector<NodeId>> nb(n);

@@ -34,13 +34,16 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
   auto cost_of = [&](const map::Arc& arc) {
     return by_time ? arc.length / std::min(options.speed, arc.max_speed) : arc.length;
   };
-  // Admissible: straight line at the fastest speed any edge allows this robot.
+  // Admissible and consistent: the larger of the straight line and the landmark bound, at the
+  // fastest speed any edge allows this robot.
   const double h_speed = by_time ? std::min(options.speed, m.max_edge_speed()) : 1.0;
   const map::Point gp = m.position(goal);
+  const map::Landmarks& landmarks = m.landmarks();
+  const std::span<const double> goal_row = landmarks.row(goal);
   auto h = [&](NodeId n) {
     const map::Point& a = m.position(n);
     const double dx = a.x - gp.x, dy = a.y - gp.y;  // sqrt, not hypot: this is the hot loop
-    return std::sqrt(dx * dx + dy * dy) / h_speed;
+    return std::max(std::sqrt(dx * dx + dy * dy), landmarks.lower_bound(n, goal_row)) / h_speed;
   };
   // Min-heap on f, ties broken by larger g (deeper first), then node id: deterministic.
   auto worse = [](const QueueItem& a, const QueueItem& b) {
@@ -49,7 +52,7 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     return a.node > b.node;
   };
   heap_.clear();
-  labels_[start] = {0.0, kNoNode, kNoNode, generation_, 0};
+  labels_[start] = {0.0, kNoNode, kNoNode, kNoNode, generation_, 0};
   heap_.push_back({h(start), 0.0, start});
   bool found = false;
   while (!heap_.empty()) {
@@ -65,13 +68,17 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       found = true;
       break;
     }
+    const NodeId came_from = lu.pred;
     for (const map::Arc& arc : m.arcs(u)) {
+      // Straight back along the way u was reached by is never shorter.
+      if (arc.to == came_from) continue;
       if (options.permissions && !options.permissions->allows(arc.edge)) continue;
       if (options.blocked && options.blocked->contains(arc.to)) continue;
       // Walk on while the way has a single continuation (a row, a stretch of headland): a
       // shortest route must take it, so only the node where the way branches, ends or meets
       // the goal gets a label. Dead ends without the goal are dropped; so are walks that meet
-      // a closed node (its label was final and already expanded) or go round a one-way loop.
+      // a closed node (its label was final) or go round a one-way loop. (Suspending walks whose
+      // f rises above the queue's best was measured: it queues most row nodes again, 3x slower.)
       NodeId prev = u, cur = arc.to;
       double ng = item.g + cost_of(arc);
       bool keep = true;
@@ -94,7 +101,7 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       if (!keep) continue;
       Label& lv = labels_[cur];
       if (lv.seen != generation_ || ng < lv.g) {
-        lv = {ng, u, arc.to, generation_, 0};
+        lv = {ng, u, arc.to, prev, generation_, 0};
         heap_.push_back({ng + h(cur), ng, cur});
         std::push_heap(heap_.begin(), heap_.end(), worse);
       }

@@ -3,8 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/io/map_file.hpp"
 #include "mrpp/map/map.hpp"
 #include "mrpp/map/map_stats.hpp"
 #include "support/ascii_map.hpp"
@@ -158,4 +162,52 @@ TEST(MapBuilder, RejectsBadInputNamingTheThingAtFault) {
               (void)std::move(b).build();
             }).find("non-finite"),
             std::string::npos);
+}
+
+namespace {
+
+// Exact directed distances from `s` over every edge (independent of Landmarks' own Dijkstra).
+std::vector<double> bellman_ford(const mrpp::map::Map& m, mrpp::NodeId s) {
+  std::vector<double> d(m.node_count(), std::numeric_limits<double>::infinity());
+  d[s] = 0.0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& e : m.edges()) {
+      if (d[e.from] + e.length < d[e.to]) {
+        d[e.to] = d[e.from] + e.length;
+        changed = true;
+      }
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(Landmarks, LowerBoundNeverExceedsTheDistanceAndIsExactFromALandmark) {
+  const auto m = mrpp::io::read_map(std::string(MRPP_DATA_DIR) + "/maps/riseholme.tmap2");
+  const auto& lm = m.landmarks();
+  ASSERT_EQ(lm.count(), 8u);
+  std::vector<mrpp::NodeId> sorted = lm.nodes();
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(std::unique(sorted.begin(), sorted.end()), sorted.end());  // distinct landmarks
+  double tight = 0.0, total = 0.0;
+  for (mrpp::NodeId v = 0; v < m.node_count(); v += 7) {
+    const auto truth = bellman_ford(m, v);
+    for (mrpp::NodeId g = 0; g < m.node_count(); g += 5) {
+      const double lb = lm.lower_bound(v, lm.row(g));
+      if (truth[g] == std::numeric_limits<double>::infinity()) continue;
+      EXPECT_LE(lb, truth[g] + 1e-9) << m.node(v).name << " -> " << m.node(g).name;
+      tight += lb;
+      total += truth[g];
+    }
+  }
+  EXPECT_GT(tight, 0.5 * total);  // a useful bound, not zero everywhere
+  for (mrpp::NodeId l : lm.nodes()) {
+    const auto truth = bellman_ford(m, l);
+    for (mrpp::NodeId g = 0; g < m.node_count(); g += 3) {
+      if (truth[g] == std::numeric_limits<double>::infinity()) continue;
+      EXPECT_NEAR(lm.lower_bound(l, lm.row(g)), truth[g], 1e-9);
+    }
+  }
 }

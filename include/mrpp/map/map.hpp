@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "mrpp/core/ids.hpp"
+#include "mrpp/map/landmarks.hpp"
 
 namespace mrpp::map {
 
@@ -112,6 +114,10 @@ class Map {
   /// Straight-line distance between two nodes (metres).
   double distance(NodeId a, NodeId b) const;
 
+  /// Landmark distances for route search's lower bound. Computed on first use (a few Dijkstra
+  /// searches), thread-safe, shared by copies of the map.
+  const Landmarks& landmarks() const;
+
  private:
   friend class MapBuilder;
   Map() = default;
@@ -127,6 +133,8 @@ class Map {
   std::vector<NodeId> nb_ids_;
   std::vector<Arc> arcs_;
   std::vector<Point> positions_;
+  struct LazyLandmarks;
+  std::shared_ptr<LazyLandmarks> landmarks_;
   std::vector<int> degree_;
   std::vector<char> articulation_;
   std::vector<NodeId> articulation_list_;

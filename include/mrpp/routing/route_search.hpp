@@ -60,6 +60,7 @@ class RouteSearch {
     double g = 0.0;
     NodeId parent = kNoNode;      ///< the label this node's way was walked from
     NodeId first_step = kNoNode;  ///< the first node of that way after the parent
+    NodeId pred = kNoNode;        ///< the node just before this one on that way
     std::uint32_t seen = 0;
     std::uint32_t closed = 0;
   };
