@@ -5,11 +5,13 @@
 // edge into their node, each with a random distinct free goal; half of them already planned for
 // their task; fixed seeds.
 // Three variants of the same instance:
-//   warm  - one planner plans the same state again and again: its per-task route cache is warm
-//           (no robot's cached shortest route is blocked, so no search runs for it);
-//   cold  - the planner is reset() before every instance: every robot's route is searched;
-//   fresh - a new planner every instance (also sizes its per-map buffers): the first instance of
-//           a run.
+//   warm   - one planner plans the same state again and again: nothing moved, so every route it
+//            found last time is reused (the floor: grouping, critical points, fragments);
+//   cold   - the planner is reset() before every instance: every robot's route is searched (the
+//            ceiling: what an instance costs when the whole fleet has new tasks);
+//   fresh  - a new planner every instance (also sizes its per-map buffers): the first instance of
+//            a run.
+// And the honest middle, in_run: every instance of a real 200-robot run (median, p95).
 //
 //   build-fp/bench_fragment --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
@@ -30,6 +32,8 @@
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/node_set.hpp"
 #include "mrpp/routing/route_search.hpp"
+#include "mrpp/sim/fleet.hpp"
+#include "mrpp/sim/simulator.hpp"
 
 namespace {
 
@@ -154,12 +158,35 @@ void BM_fp_farm_10k_200_robots_fresh(benchmark::State& state) {
   run(state, big_farm(), 200, 2, Cache::kFresh);
 }
 
+// In a running simulation: 200 robots for 180 simulated seconds on the same farm (seed 1), every
+// planning instance of the run. Counters: the median and 95th percentile instance (wall
+// microseconds, as the simulator measures them). This is what a user's run sees: between two
+// instances a robot or two have moved, so most filtered routes are reused.
+void BM_fp_farm_10k_200_robots_in_run(benchmark::State& state) {
+  mrpp::sim::SimulationConfig cfg;
+  cfg.map = std::shared_ptr<const mrpp::map::Map>(&big_farm(), [](const mrpp::map::Map*) {});
+  cfg.fleet = mrpp::sim::uniform_fleet(200, 0.8);
+  cfg.planner = "fragment-space-time";
+  cfg.duration = 180.0;
+  cfg.seed = 1;
+  mrpp::sim::SimulationResult last;
+  for (auto _ : state) {
+    last = mrpp::sim::run_simulation(cfg);
+    benchmark::DoNotOptimize(last);
+  }
+  state.counters["plan_calls"] = last.metrics.plan_calls;
+  state.counters["plan_us_p50"] = last.metrics.plan_us_p50;
+  state.counters["plan_us_p95"] = last.metrics.plan_us_p95;
+  state.counters["collisions"] = last.metrics.collisions();
+}
+
 BENCHMARK(BM_fp_default_map_10_robots_warm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_fp_default_map_10_robots_cold)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_fp_default_map_10_robots_fresh)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_fp_farm_10k_200_robots_warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_fp_farm_10k_200_robots_cold)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_fp_farm_10k_200_robots_fresh)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_fp_farm_10k_200_robots_in_run)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -16,6 +16,7 @@ Plan BasePlanner::plan(const PlanningContext& ctx) {
   const PlanningContext effective{ctx.map, ctx.time, effective_};
   ctx_ = &effective;
   pieces_ready_ = false;  // the reserved nodes are known only now
+  log_freed_nodes();
   plan_core(effective, plan);
   ctx_ = nullptr;
   return plan;
@@ -24,6 +25,8 @@ Plan BasePlanner::plan(const PlanningContext& ctx) {
 void BasePlanner::begin_instance(const PlanningContext& ctx) {
   ctx_ = &ctx;
   pieces_ready_ = false;
+  instance_logged_ = false;
+  ++instance_;
   const map::Map& m = *ctx.map;
   if (sized_for_ != &m || holder_.size() != m.node_count()) {
     sized_for_ = &m;
@@ -31,6 +34,9 @@ void BasePlanner::begin_instance(const PlanningContext& ctx) {
     holder_.assign(m.node_count(), kNoRobot);
     held_.resize(m.node_count());
     held_list_.clear();
+    filtered_.clear();
+    freed_log_.clear();
+    sealed_list_.clear();
   }
   for (NodeId n : held_list_) holder_[n] = kNoRobot;
   held_list_.clear();
@@ -108,13 +114,91 @@ std::optional<routing::Route> BasePlanner::route_for_active(const RobotView& r,
     route.length = routing::route_length(map(), route.nodes);
     return route;
   }
+  const bool plain = blocked == &held_ && !held_has_extra_ && instance_logged_;
+  if (plain) {
+    routing::Route reused;
+    if (reuse_filtered(r, *blocked, reused)) return reused;
+  }
   if (blocked == &held_ && !may_reach(r)) return std::nullopt;
   routing::SearchOptions so;
   so.metric = routing::CostMetric::kDistance;
   so.speed = r.speed();
   so.permissions = r.permissions;
   so.blocked = blocked;
-  return search_->shortest(r.at, r.goal, so);
+  auto route = search_->shortest(r.at, r.goal, so);
+  if (plain && route) remember_filtered(r, *route);
+  return route;
+}
+
+void BasePlanner::log_freed_nodes() {
+  instance_logged_ = true;
+  const std::size_t n = map().node_count();
+  if (sealed_now_.capacity() != n) sealed_now_.resize(n);
+  sealed_now_.clear();
+  for (NodeId v : held_list_) sealed_now_.insert(v);
+  for (NodeId v : deferral_reserved_) sealed_now_.insert(v);
+  for (NodeId v : sealed_list_) {
+    if (!sealed_now_.contains(v)) freed_log_.push_back({instance_, v});
+  }
+  sealed_list_.assign(held_list_.begin(), held_list_.end());
+  sealed_list_.insert(sealed_list_.end(), deferral_reserved_.begin(), deferral_reserved_.end());
+  auto old = std::find_if(freed_log_.begin(), freed_log_.end(),
+                          [&](const Freed& f) { return f.instance + kFreedWindow > instance_; });
+  freed_log_.erase(freed_log_.begin(), old);
+}
+
+bool BasePlanner::reuse_filtered(const RobotView& r, const routing::NodeSet& blocked,
+                                 routing::Route& out) {
+  if (filtered_.size() != ctx_->robots.size()) filtered_.assign(ctx_->robots.size(), {});
+  FilteredRoute& c = filtered_[r.id];
+  if (!c.valid || c.goal != r.goal || c.instance + kFreedWindow <= instance_) return false;
+  // The robot must still be on the route; the node it is leaving, if any, must have been free
+  // for it then (on the route, or its own node).
+  const auto here = std::find(c.nodes.begin(), c.nodes.end(), r.at);
+  if (here == c.nodes.end()) return false;
+  if (r.leaving != kNoNode && r.leaving != c.own_at && r.leaving != c.own_leaving &&
+      std::find(c.nodes.begin(), c.nodes.end(), r.leaving) == c.nodes.end())
+    return false;
+  const std::size_t from = static_cast<std::size_t>(here - c.nodes.begin());
+  for (std::size_t i = from + 1; i < c.nodes.size(); ++i) {
+    if (blocked.contains(c.nodes[i])) return false;  // blocked since
+  }
+  // Nodes have only been removed from the filtered map, or freed where they cannot help: the
+  // route from here is still a shortest one (a route through a freed node f is at least
+  // LB(at, f) + LB(f, goal) long).
+  const double rest = c.length_to.back() - c.length_to[from];
+  const map::Map& m = map();
+  for (const Freed& f : freed_log_) {
+    if (f.instance <= c.instance || f.node == c.own_at || f.node == c.own_leaving) continue;
+    if (routing::distance_lower_bound(m, r.at, f.node) +
+            routing::distance_lower_bound(m, f.node, r.goal) <
+        rest - 1e-9)
+      return false;
+  }
+  ++reused_filtered_;
+  c.instance = instance_;  // shortest on this instance's map too
+  c.own_at = r.at;
+  c.own_leaving = r.leaving;
+  out.nodes.assign(here, c.nodes.end());
+  out.length = rest;
+  return true;
+}
+
+void BasePlanner::remember_filtered(const RobotView& r, const routing::Route& route) {
+  if (filtered_.size() != ctx_->robots.size()) filtered_.assign(ctx_->robots.size(), {});
+  FilteredRoute& c = filtered_[r.id];
+  c.valid = true;
+  c.goal = r.goal;
+  c.instance = instance_;
+  c.own_at = r.at;
+  c.own_leaving = r.leaving;
+  c.nodes = route.nodes;
+  c.length_to.assign(route.nodes.size(), 0.0);
+  const map::Map& m = map();
+  for (std::size_t i = 1; i < route.nodes.size(); ++i) {
+    c.length_to[i] =
+        c.length_to[i - 1] + m.edge(*m.find_edge(route.nodes[i - 1], route.nodes[i])).length;
+  }
 }
 
 bool BasePlanner::may_reach(const RobotView& r) {
@@ -160,6 +244,7 @@ void BasePlanner::label_free_pieces() {
 
 const routing::NodeSet& BasePlanner::held_by_others(RobotId self, std::span<const NodeId> extra) {
   held_.clear();
+  held_has_extra_ = !extra.empty();
   for (NodeId n : held_list_) {
     if (holder_[n] != self) held_.insert(n);
   }

@@ -153,6 +153,12 @@ double route_prefix_time(const map::Map& m, std::span<const NodeId> route, NodeI
   return std::numeric_limits<double>::infinity();
 }
 
+double distance_lower_bound(const map::Map& m, NodeId a, NodeId b) {
+  const map::Landmarks& landmarks = m.landmarks();
+  const map::Point &pa = m.position(a), &pb = m.position(b);
+  return std::max(std::hypot(pa.x - pb.x, pa.y - pb.y), landmarks.lower_bound(a, landmarks.row(b)));
+}
+
 double route_length(const map::Map& m, std::span<const NodeId> route) {
   double d = 0.0;
   for (std::size_t i = 1; i < route.size(); ++i)

@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -69,6 +71,7 @@ class Fleet {
     return views_.back();
   }
   NodeId node(const std::string& n) const { return map_.node_id(n); }
+  RobotView& view(RobotId id) { return views_[id]; }
   PlanningContext context(double t = 100.0) {
     for (RobotView& v : views_) v.idle_since = t;
     return PlanningContext{&map_, t, views_};
@@ -189,6 +192,82 @@ TEST(BasePlannerRouteForActive, SkippingUnreachableGoalsNeverLosesARoute) {
   }
   EXPECT_EQ(compared, 40 * 12);
   EXPECT_GT(unreachable, 20);  // the sample must exercise the skip, not only open farms
+}
+
+/// Routes every robot on its plain filtered map and checks each answer against a fresh search on
+/// the same map: reused routes must be exactly as short, and "none" exactly when there is none.
+class CheckingPlanner : public BasePlanner {
+ public:
+  CheckingPlanner() : BasePlanner(mrpp::planning::DeferralParams{.enabled = false}) {}
+  std::string_view name() const override { return "checking"; }
+  int compared = 0, mismatched = 0;
+
+ protected:
+  void plan_core(const PlanningContext& ctx, mrpp::planning::Plan& plan) override {
+    if (!fresh_) fresh_.emplace(*ctx.map);
+    for (const RobotView& r : ctx.robots) {
+      if (!allow_routing(r)) continue;
+      const auto got = route_for_active(r, &held_by_others(r.id));
+      mrpp::routing::SearchOptions so;
+      so.permissions = r.permissions;
+      so.blocked = &held_by_others(r.id);
+      const auto want = fresh_->shortest(r.at, r.goal, so);
+      ++compared;
+      if (got.has_value() != want.has_value() ||
+          (got && std::abs(got->length - want->length) > 1e-9))
+        ++mismatched;
+      if (got) plan.paths[r.id] = got->nodes;
+    }
+  }
+
+ private:
+  std::optional<mrpp::routing::RouteSearch> fresh_;
+};
+
+TEST(BasePlannerRouteForActive, ReusedFilteredRoutesAreAsShortAsAFreshSearch) {
+  // A crowded small farm: robots step along their routes one edge at a time (half way along an
+  // edge, then on its end node), never into a held node, and get a new random goal on arrival.
+  mrpp::map::PolytunnelParams pp;
+  pp.tunnels = 2;
+  pp.rows_per_tunnel = 4;
+  pp.nodes_per_row = 8;
+  const auto m = mrpp::map::generate_polytunnel(pp);
+  std::mt19937 rng(5);
+  std::vector<NodeId> nodes(m.node_count());
+  for (NodeId v = 0; v < nodes.size(); ++v) nodes[v] = v;
+  std::shuffle(nodes.begin(), nodes.end(), rng);
+  Fleet f(m);
+  const std::size_t robots = 14;
+  for (std::size_t i = 0; i < robots; ++i)
+    f.add(std::string("r").append(std::to_string(i)), m.node(nodes[i]).name,
+          m.node(nodes[robots + i]).name);
+  CheckingPlanner p;
+  auto held = [&](NodeId v, RobotId self) {
+    const auto ctx = f.context();
+    for (const RobotView& o : ctx.robots) {
+      if (o.id != self && (o.at == v || o.leaving == v)) return true;
+    }
+    return false;
+  };
+  for (int step = 0; step < 400; ++step) {
+    auto ctx = f.context(100.0 + step);
+    const auto plan = p.plan(ctx);
+    RobotView& r = f.view(static_cast<RobotId>(step % robots));  // one robot moves
+    if (r.leaving != kNoNode) {                                  // arrives
+      r.leaving = kNoNode;
+      r.remaining_length = 0.0;
+      if (r.at == r.goal) r.goal = nodes[rng() % nodes.size()];
+    } else if (plan.paths[r.id].size() >= 2 && !held(plan.paths[r.id][1], r.id)) {
+      r.leaving = r.at;
+      r.at = plan.paths[r.id][1];
+      r.remaining_length = 1.0;
+      r.planned_for_task = true;
+    }
+    if (r.goal == r.at && r.leaving == kNoNode) r.goal = nodes[rng() % nodes.size()];
+  }
+  EXPECT_GT(p.compared, 2000);
+  EXPECT_EQ(p.mismatched, 0);
+  EXPECT_GT(p.reused_filtered_routes(), 200u);  // the reuse really ran
 }
 
 // ---- GetPriorities ------------------------------------------------------------------------------

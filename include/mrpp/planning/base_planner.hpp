@@ -40,9 +40,16 @@ class BasePlanner : public Planner {
   /// robots are routed to their side nodes first and hidden from plan_core as goal-less), then
   /// lets the planner decide for everyone else.
   Plan plan(const PlanningContext& ctx) final;
+  /// Filtered routes reused from an earlier instance instead of searched (for tests and
+  /// benchmarks).
+  std::size_t reused_filtered_routes() const { return reused_filtered_; }
+
   void reset() override {
     deferral_.reset();
     optimal_.clear();
+    filtered_.clear();
+    freed_log_.clear();
+    sealed_list_.clear();
   }
 
  protected:
@@ -60,8 +67,13 @@ class BasePlanner : public Planner {
 
   /// Algorithm 2: the robot's route from `at` to `goal` over its permissible sub-graph, avoiding
   /// `blocked` (null: the empty map). nullopt when routing is not allowed or there is no route.
-  /// A robot's empty-map shortest route is cached per task: when none of its remaining nodes is
-  /// blocked it is also the shortest on the filtered map, and no search runs.
+  /// Searches are skipped where the answer is known, never changing its length:
+  ///  - a robot's empty-map shortest route is cached per task: when none of its remaining nodes
+  ///    is blocked it is also the shortest on the filtered map;
+  ///  - on the plain filtered map (held_by_others without extra nodes) the robot's last filtered
+  ///    route is reused while it stays on it, none of its nodes got blocked, and no node freed
+  ///    since could shorten it (by the lower bound through that node);
+  ///  - a goal in no free piece next to the robot has no route.
   std::optional<routing::Route> route_for_active(const RobotView& r,
                                                  const routing::NodeSet* blocked);
 
@@ -101,6 +113,35 @@ class BasePlanner : public Planner {
   std::size_t optimal_route_from(const RobotView& r);
   std::vector<OptimalRoute> optimal_;
   std::vector<double> goal_distance_;  // NaN until computed this instance
+
+  /// The filtered route found for a robot and the instance whose filtered map it is shortest on.
+  struct FilteredRoute {
+    bool valid = false;
+    NodeId goal = kNoNode;
+    std::uint64_t instance = 0;
+    NodeId own_at = kNoNode, own_leaving = kNoNode;  // the robot's nodes then (never blocked)
+    std::vector<NodeId> nodes;
+    std::vector<double> length_to;  // metres from nodes[0] to nodes[i]
+  };
+  /// The cached filtered route from r.at if it is still a shortest one on `blocked` (the plain
+  /// filtered map of this instance); false otherwise.
+  bool reuse_filtered(const RobotView& r, const routing::NodeSet& blocked, routing::Route& out);
+  void remember_filtered(const RobotView& r, const routing::Route& route);
+  /// Records which nodes left the held-or-reserved set since the last instance.
+  void log_freed_nodes();
+  std::vector<FilteredRoute> filtered_;
+  std::size_t reused_filtered_ = 0;
+  std::uint64_t instance_ = 0;
+  bool instance_logged_ = false;     // log_freed_nodes ran for this instance (via plan())
+  bool held_has_extra_ = false;      // held_ holds extra nodes beyond held and reserved
+  std::vector<NodeId> sealed_list_;  // held-or-reserved nodes of the last logged instance
+  routing::NodeSet sealed_now_;
+  struct Freed {
+    std::uint64_t instance;
+    NodeId node;
+  };
+  std::vector<Freed> freed_log_;  // oldest first, trimmed to kFreedWindow instances
+  static constexpr std::uint64_t kFreedWindow = 32;
 
   /// False when r's goal lies in no piece of free space next to r, so that no filtered map built
   /// by held_by_others (each removes at least every node held by others or reserved) joins them

@@ -89,6 +89,9 @@ double route_prefix_distance(const map::Map& m, std::span<const NodeId> route, N
 /// Travel time (s) of the same prefix for a robot of nominal speed `speed`, using each edge's
 /// speed limit.
 double route_prefix_time(const map::Map& m, std::span<const NodeId> route, NodeId v, double speed);
+/// A lower bound (m) on the length of any route a -> b on any sub-graph of the map: the larger of
+/// the straight line and the map's landmark bound.
+double distance_lower_bound(const map::Map& m, NodeId a, NodeId b);
 /// Length (m) of a whole node sequence (consecutive nodes must be joined by edges).
 double route_length(const map::Map& m, std::span<const NodeId> route);
 
