@@ -12,7 +12,10 @@ Plan BasePlanner::plan(const PlanningContext& ctx) {
   begin_instance(ctx);
   Plan plan;
   plan.paths.resize(ctx.robots.size());
-  deferral_.update(ctx, holder_, *search_, effective_, deferral_reserved_, plan);
+  const DeferralResolver::DesiredRoute desired = [this](const RobotView& r) {
+    return empty_map_route(r);
+  };
+  deferral_.update(ctx, holder_, *search_, desired, effective_, deferral_reserved_, plan);
   const PlanningContext effective{ctx.map, ctx.time, effective_};
   ctx_ = &effective;
   pieces_ready_ = false;  // the reserved nodes are known only now
@@ -96,6 +99,13 @@ std::size_t BasePlanner::optimal_route_from(const RobotView& r) {
     return 0;
   }
   return std::string::npos;
+}
+
+std::span<const NodeId> BasePlanner::empty_map_route(const RobotView& r) {
+  if (r.goal == kNoNode || r.goal == r.at) return {};
+  const std::size_t from = optimal_route_from(r);
+  if (from == std::string::npos) return {};
+  return std::span<const NodeId>(optimal_[r.id].nodes).subspan(from);
 }
 
 std::optional<routing::Route> BasePlanner::route_for_active(const RobotView& r,

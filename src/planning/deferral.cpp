@@ -40,16 +40,10 @@ DeferralParams deferral_params_from(const ParamValues& v) {
   return p;
 }
 
-const std::vector<NodeId>& DeferralResolver::desired_route(const RobotView& r,
-                                                           routing::RouteSearch& search) {
+std::span<const NodeId> DeferralResolver::desired_route(const RobotView& r) {
   if (!desired_ok_[r.id]) {
     desired_ok_[r.id] = 1;
-    desired_[r.id].clear();
-    if (r.goal != kNoNode && r.goal != r.at) {
-      routing::SearchOptions so;
-      so.permissions = r.permissions;
-      if (auto route = search.shortest(r.at, r.goal, so)) desired_[r.id] = std::move(route->nodes);
-    }
+    desired_[r.id] = (*desired_fn_)(r);
   }
   return desired_[r.id];
 }
@@ -88,11 +82,11 @@ bool DeferralResolver::done(const Deferral& d, const RobotView& r,
   if (d.arrived_at < 0.0) return ctx.time - d.since > params_.give_up_s;
   if (ctx.time - d.arrived_at >= params_.hold_max_s) return true;
   // Resume once no beneficiary's way still crosses this robot's own way to its goal.
-  const std::vector<NodeId>& mine = desired_[r.id];
+  const std::span<const NodeId> mine = desired_[r.id];
   for (RobotId b : d.beneficiaries) {
     const RobotView& bv = ctx.robots[b];
     if (bv.task_start_time > d.since) continue;  // it has finished the task it was blocked on
-    const std::vector<NodeId>& theirs = desired_[b];
+    const std::span<const NodeId> theirs = desired_[b];
     for (NodeId n : theirs) {
       if (std::find(mine.begin(), mine.end(), n) != mine.end()) return false;
     }
@@ -101,8 +95,10 @@ bool DeferralResolver::done(const Deferral& d, const RobotView& r,
 }
 
 void DeferralResolver::update(const PlanningContext& ctx, const std::vector<RobotId>& holder,
-                              routing::RouteSearch& search, std::vector<RobotView>& effective,
-                              std::vector<NodeId>& reserved, Plan& plan) {
+                              routing::RouteSearch& search, const DesiredRoute& desired,
+                              std::vector<RobotView>& effective, std::vector<NodeId>& reserved,
+                              Plan& plan) {
+  desired_fn_ = &desired;
   const std::size_t n = ctx.robots.size();
   const map::Map& m = *ctx.map;
   const double t = ctx.time;
@@ -128,8 +124,8 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
     if (!d.active) continue;
     const RobotView& r = ctx.robots[id];
     if (!r.moving() && r.at == d.side && d.arrived_at < 0.0) d.arrived_at = t;
-    desired_route(r, search);
-    for (RobotId b : d.beneficiaries) desired_route(ctx.robots[b], search);
+    desired_route(r);
+    for (RobotId b : d.beneficiaries) desired_route(ctx.robots[b]);
     if (done(d, r, ctx)) d.active = false;
   }
 
@@ -142,7 +138,7 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
   for (RobotId id = 0; id < n; ++id) {
     const RobotView& r = ctx.robots[id];
     if (idle_for(r) < params_.cycle_confirm_s) continue;
-    const std::vector<NodeId>& route = desired_route(r, search);
+    const std::span<const NodeId> route = desired_route(r);
     for (std::size_t k = 1; k < route.size(); ++k) {
       const RobotId h = holder[route[k]];
       if (h != kNoRobot && h != id &&
@@ -166,7 +162,7 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
         avoid_.clear();
         for (RobotId g : group) {
           if (!strict && g == c) continue;  // relaxed: only the others' ways
-          for (NodeId x : desired_route(ctx.robots[g], search)) avoid_.insert(x);
+          for (NodeId x : desired_route(ctx.robots[g])) avoid_.insert(x);
         }
         double d = 0.0;
         const NodeId side = find_side_node(cv, holder, avoid_, ctx, d);

@@ -77,6 +77,10 @@ class BasePlanner : public Planner {
   std::optional<routing::Route> route_for_active(const RobotView& r,
                                                  const routing::NodeSet* blocked);
 
+  /// The robot's empty-map shortest route from `at` to its goal (the per-task cache; empty when it
+  /// has no goal, stands on it, or cannot reach it). Valid until the robot's next cache refresh.
+  std::span<const NodeId> empty_map_route(const RobotView& r);
+
   /// The nodes held by robots other than `self` (at rest: its node; on an edge: both ends), the
   /// routes reserved for deferred robots, and the extra nodes given. Valid until the next call.
   const routing::NodeSet& held_by_others(RobotId self, std::span<const NodeId> extra = {});

@@ -19,6 +19,8 @@
 // this). It is then planned first the same way, with its route to its goal reserved, until that
 // task is done.
 
+#include <functional>
+#include <span>
 #include <vector>
 
 #include "mrpp/planning/planner.hpp"
@@ -47,9 +49,12 @@ class DeferralResolver {
   /// free). Fills `effective` (a copy of ctx.robots where deferred robots have no goal, so the
   /// planner leaves them alone), the reserved nodes (deferred robots' routes), the paths of
   /// deferred robots, and the deadlock / deferral reports.
+  /// `desired` gives a robot's desired route: its empty-map shortest route from where it is (the
+  /// BasePlanner's per-task cache; empty when it has no goal or is on it), valid for the instance.
+  using DesiredRoute = std::function<std::span<const NodeId>(const RobotView&)>;
   void update(const PlanningContext& ctx, const std::vector<RobotId>& holder,
-              routing::RouteSearch& search, std::vector<RobotView>& effective,
-              std::vector<NodeId>& reserved, Plan& plan);
+              routing::RouteSearch& search, const DesiredRoute& desired,
+              std::vector<RobotView>& effective, std::vector<NodeId>& reserved, Plan& plan);
 
   void reset() {
     deferred_.clear();
@@ -69,7 +74,7 @@ class DeferralResolver {
     double arrived_at = -1.0;  // when the robot reached its side node (-1: not yet)
     std::vector<RobotId> beneficiaries;
   };
-  const std::vector<NodeId>& desired_route(const RobotView& r, routing::RouteSearch& search);
+  std::span<const NodeId> desired_route(const RobotView& r);
   NodeId find_side_node(const RobotView& r, const std::vector<RobotId>& holder,
                         const routing::NodeSet& avoid, const PlanningContext& ctx,
                         double& distance);
@@ -78,7 +83,8 @@ class DeferralResolver {
   DeferralParams params_;
   std::vector<Deferral> deferred_;
   std::vector<Priority> priority_;
-  std::vector<std::vector<NodeId>> desired_;
+  const DesiredRoute* desired_fn_ = nullptr;  // set during update()
+  std::vector<std::span<const NodeId>> desired_;
   std::vector<char> desired_ok_;
   routing::NodeSet avoid_, visited_;
   std::vector<NodeId> goal_owner_;
