@@ -268,6 +268,7 @@ Summary summarize(const std::vector<TrialResult>& trials) {
       g.deadlocks_detected += t->deadlocks_detected;
       g.deadlocks_resolved += t->deadlocks_resolved;
       g.longest_stuck_s = std::max(g.longest_stuck_s, t->longest_stuck_s);
+      if (t->robots_stuck_at_end > 0) ++g.runs_stuck_at_end;
       p50 += t->plan_us_p50;
       g.plan_us_p95 = std::max(g.plan_us_p95, t->plan_us_p95);
       g.wall_s += t->wall_s;
@@ -620,17 +621,18 @@ std::string render_summary_md(const Summary& s) {
     line();
     line(
         "| Planner | Robots | Seeds | Throughput | POE_avg | POE_task | Collisions n/e/c | "
-        "Deadlocks det/res | Longest stuck (s) | Plan p50 / max p95 (µs) | Wall (s) |");
-    line("|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|");
+        "Deadlocks det/res | Longest stuck (s) | Runs stuck at end | Plan p50 / max p95 (µs) | "
+        "Wall (s) |");
+    line("|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|");
     for (const auto& g : s.groups) {
       if (g.map != map) continue;
       line(fmt::format(
-          "| {} | {} | {} | {} | {} | {} | {}/{}/{} | {}/{} | {:.1f} | {:.0f} / {:.0f} "
+          "| {} | {} | {} | {} | {} | {} | {}/{}/{} | {}/{} | {:.1f} | {} | {:.0f} / {:.0f} "
           "| {:.1f} |",
           display_name(g.planner), g.robots, g.seeds.size(), mean_ci(g.throughput, 1),
           mean_ci(g.poe_avg, 3), mean_ci(g.poe_task, 3), g.collisions_node, g.collisions_edge,
           g.collisions_crossing, g.deadlocks_detected, g.deadlocks_resolved, g.longest_stuck_s,
-          g.plan_us_p50, g.plan_us_p95, g.wall_s));
+          g.runs_stuck_at_end, g.plan_us_p50, g.plan_us_p95, g.wall_s));
     }
     line();
   }
@@ -689,6 +691,7 @@ json summary_to_json(const Summary& s) {
                                {"deadlocks_detected", g.deadlocks_detected},
                                {"deadlocks_resolved", g.deadlocks_resolved},
                                {"longest_stuck_s", g.longest_stuck_s},
+                               {"runs_stuck_at_end", g.runs_stuck_at_end},
                                {"plan_us_p50", g.plan_us_p50},
                                {"plan_us_p95", g.plan_us_p95},
                                {"wall_s", g.wall_s}});

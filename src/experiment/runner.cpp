@@ -65,6 +65,7 @@ TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial) {
   t.deadlocks_detected = m.deadlocks_detected;
   t.deadlocks_resolved = m.deadlocks_resolved;
   t.longest_stuck_s = m.longest_stuck_s;
+  t.robots_stuck_at_end = m.robots_stuck_at_end;
   t.plan_us_p50 = m.plan_us_p50;
   t.plan_us_p95 = m.plan_us_p95;
   t.wall_s = r.wall_s;

@@ -151,6 +151,7 @@ TrialResult trial_from_fields(const std::vector<std::string>& f) {
   t.deadlocks_detected = integer();
   t.deadlocks_resolved = integer();
   t.longest_stuck_s = real();
+  t.robots_stuck_at_end = integer();
   t.plan_us_p50 = real();
   t.plan_us_p95 = real();
   t.wall_s = real();
@@ -261,6 +262,7 @@ void validate_trial(const TrialResult& t, const std::string& where) {
       {"collisions_crossing", t.collisions_crossing},
       {"deadlocks_detected", t.deadlocks_detected},
       {"deadlocks_resolved", t.deadlocks_resolved},
+      {"robots_stuck_at_end", t.robots_stuck_at_end},
   };
   for (const auto& [name, v] : counts) {
     if (v < 0) fail(fmt::format("{} must be >= 0, got {}", name, v));
@@ -300,8 +302,8 @@ void write_trials_csv(std::ostream& out, const std::vector<TrialResult>& trials)
         << format_double(t.poe_task) << ',' << format_double(t.poe_avg) << ',' << t.collisions_node
         << ',' << t.collisions_edge << ',' << t.collisions_crossing << ',' << t.deadlocks_detected
         << ',' << t.deadlocks_resolved << ',' << format_double(t.longest_stuck_s) << ','
-        << format_double(t.plan_us_p50) << ',' << format_double(t.plan_us_p95) << ','
-        << format_double(t.wall_s) << '\n';
+        << t.robots_stuck_at_end << ',' << format_double(t.plan_us_p50) << ','
+        << format_double(t.plan_us_p95) << ',' << format_double(t.wall_s) << '\n';
   }
 }
 
@@ -381,6 +383,7 @@ void to_json(nlohmann::json& j, const TrialResult& t) {
       {"deadlocks_detected", t.deadlocks_detected},
       {"deadlocks_resolved", t.deadlocks_resolved},
       {"longest_stuck_s", t.longest_stuck_s},
+      {"robots_stuck_at_end", t.robots_stuck_at_end},
       {"plan_us_p50", t.plan_us_p50},
       {"plan_us_p95", t.plan_us_p95},
       {"wall_s", t.wall_s},
@@ -418,6 +421,7 @@ TrialResult trial_from_json(const nlohmann::json& j, const std::string& source) 
     t.deadlocks_detected = json_int(j, "deadlocks_detected");
     t.deadlocks_resolved = json_int(j, "deadlocks_resolved");
     t.longest_stuck_s = json_double(j, "longest_stuck_s", false);
+    t.robots_stuck_at_end = json_int(j, "robots_stuck_at_end");
     t.plan_us_p50 = json_double(j, "plan_us_p50", false);
     t.plan_us_p95 = json_double(j, "plan_us_p95", false);
     t.wall_s = json_double(j, "wall_s", false);

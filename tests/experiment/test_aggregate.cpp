@@ -318,6 +318,39 @@ TEST(Summary, CollisionsOfNonNaivePlannersAreFlaggedLoudly) {
   EXPECT_EQ(render_summary_md(clean).find("COLLISIONS"), std::string::npos);
 }
 
+TEST(Summary, RunsStuckAtEndCountsTrialsWithAStuckRobot) {
+  // pbs, 5 robots: seeds 1, 2, 3 end with 0, 1 and 4 robots stuck -> 2 of 3 trials (not the sum
+  // 5, not the max 4). naive, 5 robots: no trial ends with a robot stuck -> 0.
+  std::vector<TrialResult> t{trial("pbs", 5, 1, 50), trial("pbs", 5, 2, 40), trial("pbs", 5, 3, 45),
+                             trial("naive", 5, 1, 100), trial("naive", 5, 2, 90)};
+  t[0].robots_stuck_at_end = 0;
+  t[1].robots_stuck_at_end = 1;
+  t[2].robots_stuck_at_end = 4;
+  t[0].longest_stuck_s = 12.5;
+  t[1].longest_stuck_s = 320.0;
+  t[2].longest_stuck_s = 700.3;
+  const Summary s = summarize(t);
+  ASSERT_EQ(s.groups.size(), 2u);
+  EXPECT_EQ(s.groups[0].planner, "naive");
+  EXPECT_EQ(s.groups[0].runs_stuck_at_end, 0);
+  EXPECT_EQ(s.groups[1].planner, "pbs");
+  EXPECT_EQ(s.groups[1].runs_stuck_at_end, 2);
+
+  const auto j = summary_to_json(s);
+  ASSERT_EQ(j["groups"].size(), 2u);
+  EXPECT_TRUE(j["groups"][1]["runs_stuck_at_end"].is_number_integer());
+  EXPECT_EQ(j["groups"][0]["runs_stuck_at_end"], 0);
+  EXPECT_EQ(j["groups"][1]["runs_stuck_at_end"], 2);
+
+  // summary.md: the column follows "Longest stuck (s)" in the per-group table.
+  const std::string md = render_summary_md(s);
+  EXPECT_NE(md.find("| Deadlocks det/res | Longest stuck (s) | Runs stuck at end | Plan p50"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 0/0 | 700.3 | 2 | 100 / 400 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0/0 | 0.0 | 0 | 100 / 400 |"), std::string::npos) << md;
+}
+
 TEST(Summary, MarkdownHasTableTwoInPaperOrderBesideThePaper) {
   std::vector<TrialResult> t;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -365,12 +398,12 @@ TEST(Summary, JsonSchemaKeys) {
                              "collisions_naive", "collisions_other", "deadlocks_detected",
                              "deadlocks_resolved", "collision_trials", "unresolved_trials"}));
   ASSERT_EQ(j["groups"].size(), 2u);
-  EXPECT_EQ(
-      keys(j["groups"][0]),
-      (std::set<std::string>{"map", "planner", "label", "robots", "seeds", "throughput", "poe_avg",
-                             "poe_task", "duration_s", "collisions_node", "collisions_edge",
-                             "collisions_crossing", "deadlocks_detected", "deadlocks_resolved",
-                             "longest_stuck_s", "plan_us_p50", "plan_us_p95", "wall_s"}));
+  EXPECT_EQ(keys(j["groups"][0]),
+            (std::set<std::string>{"map", "planner", "label", "robots", "seeds", "throughput",
+                                   "poe_avg", "poe_task", "duration_s", "collisions_node",
+                                   "collisions_edge", "collisions_crossing", "deadlocks_detected",
+                                   "deadlocks_resolved", "longest_stuck_s", "runs_stuck_at_end",
+                                   "plan_us_p50", "plan_us_p95", "wall_s"}));
   EXPECT_EQ(keys(j["groups"][0]["throughput"]),
             (std::set<std::string>{"n", "mean", "sd", "ci95", "min", "max", "median"}));
   ASSERT_EQ(j["table2"].size(), 1u);

@@ -12,6 +12,7 @@
 #include "mrpp/experiment/aggregate.hpp"
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/map/default_map.hpp"
+#include "mrpp/sim/simulator.hpp"
 #include "support/temp_files.hpp"
 
 namespace fs = std::filesystem;
@@ -78,6 +79,29 @@ TEST(Runner, ParallelRunGivesTheSameResultsAsASerialOne) {
     }
     EXPECT_GT(a[i].throughput, 0);
   }
+}
+
+TEST(Runner, TrialCarriesTheSimulatorsStuckMetrics) {
+  // PP (name) with 20 robots on the default farm leaves robots stuck at the end of an hour; the
+  // trial record must carry the simulator's counts as they are.
+  ExperimentSpec spec = tiny_spec();
+  spec.duration_s = 3600.0;
+  int stuck_trials = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const mrpp::experiment::TrialSpec trial{"pp-name", 20, seed};
+    const auto t = mrpp::experiment::run_trial(spec, trial);
+    mrpp::sim::SimulationConfig c;
+    c.map = spec.map;
+    c.fleet = mrpp::sim::uniform_fleet(trial.robots, spec.speed);
+    c.planner = trial.planner;
+    c.duration = spec.duration_s;
+    c.seed = seed;
+    const auto m = mrpp::sim::run_simulation(c).metrics;
+    EXPECT_EQ(t.robots_stuck_at_end, m.robots_stuck_at_end) << "seed " << seed;
+    EXPECT_EQ(t.longest_stuck_s, m.longest_stuck_s) << "seed " << seed;
+    if (t.robots_stuck_at_end > 0) ++stuck_trials;
+  }
+  EXPECT_GT(stuck_trials, 0) << "no trial ended with a robot stuck: pick a configuration that does";
 }
 
 TEST(Runner, RejectsBadSpecsBeforeRunning) {

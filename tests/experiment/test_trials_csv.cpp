@@ -44,6 +44,7 @@ TrialResult sample_trial() {
   t.deadlocks_detected = 4;
   t.deadlocks_resolved = 3;
   t.longest_stuck_s = 87.25;
+  t.robots_stuck_at_end = 5;
   t.plan_us_p50 = 212.5;
   t.plan_us_p95 = 1833.0;
   t.wall_s = 12.75;
@@ -73,6 +74,7 @@ void expect_equal(const TrialResult& a, const TrialResult& b) {
   EXPECT_EQ(a.deadlocks_detected, b.deadlocks_detected);
   EXPECT_EQ(a.deadlocks_resolved, b.deadlocks_resolved);
   expect_same_double(a.longest_stuck_s, b.longest_stuck_s);
+  EXPECT_EQ(a.robots_stuck_at_end, b.robots_stuck_at_end);
   expect_same_double(a.plan_us_p50, b.plan_us_p50);
   expect_same_double(a.plan_us_p95, b.plan_us_p95);
   expect_same_double(a.wall_s, b.wall_s);
@@ -81,8 +83,8 @@ void expect_equal(const TrialResult& a, const TrialResult& b) {
 const std::string kHeader =
     "map,planner,robots,seed,duration_s,throughput,poe_task,poe_avg,collisions_node,"
     "collisions_edge,collisions_crossing,deadlocks_detected,deadlocks_resolved,longest_stuck_s,"
-    "plan_us_p50,plan_us_p95,wall_s";
-const std::string kGoodRow = "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5";
+    "robots_stuck_at_end,plan_us_p50,plan_us_p95,wall_s";
+const std::string kGoodRow = "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5";
 
 std::string csv_error(const std::string& text) {
   std::istringstream in(text);
@@ -110,7 +112,7 @@ TEST(TrialsCsv, HeaderIsTheDocumentedColumnsInOrder) {
   std::ostringstream out;
   write_trials_csv(out, {});
   EXPECT_EQ(out.str(), kHeader + "\n");
-  EXPECT_EQ(kTrialColumns.size(), 17u);
+  EXPECT_EQ(kTrialColumns.size(), 18u);
 }
 
 TEST(TrialsCsv, RoundTripKeepsEveryFieldExactly) {
@@ -135,6 +137,8 @@ TEST(TrialsCsv, RoundTripKeepsEveryFieldExactly) {
   expect_equal(back[1], trials[1]);
   EXPECT_NE(out.str().find("\"farm, \"\"north\"\" block\""), std::string::npos);
   EXPECT_NE(out.str().find(",nan,nan,"), std::string::npos);
+  // robots_stuck_at_end is written as an integer right after longest_stuck_s.
+  EXPECT_NE(out.str().find(",87.25,5,212.5,"), std::string::npos) << out.str();
 }
 
 TEST(TrialsCsv, AcceptsCrLfBlankLinesAndByteOrderMark) {
@@ -145,6 +149,8 @@ TEST(TrialsCsv, AcceptsCrLfBlankLinesAndByteOrderMark) {
   ASSERT_EQ(trials.size(), 2u);
   EXPECT_EQ(trials[1].planner, "pbs");
   EXPECT_EQ(trials[1].plan_us_p95, 900.0);
+  EXPECT_EQ(trials[1].longest_stuck_s, 10.5);
+  EXPECT_EQ(trials[1].robots_stuck_at_end, 2);
 }
 
 TEST(TrialsCsv, WrongHeaderNamesLineOne) {
@@ -161,37 +167,43 @@ TEST(TrialsCsv, EmptyFileIsAnError) {
 
 TEST(TrialsCsv, WrongColumnCountNamesTheLine) {
   EXPECT_EQ(csv_error(kHeader + "\n" + kGoodRow + "\nm,pbs,5,1\n"),
-            "t.csv: line 3: expected 17 columns, found 4");
+            "t.csv: line 3: expected 18 columns, found 4");
   EXPECT_EQ(csv_error(kHeader + "\n" + kGoodRow + ",extra\n"),
-            "t.csv: line 2: expected 17 columns, found 18");
+            "t.csv: line 2: expected 18 columns, found 19");
 }
 
 TEST(TrialsCsv, NonNumbersNameLineAndColumn) {
   auto with = [](const std::string& row) { return kHeader + "\n" + row + "\n"; };
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,abc,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,abc,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
             "t.csv: line 2: column 'throughput': 'abc' is not an integer");
-  EXPECT_EQ(csv_error(with("m,pbs,5.5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5.5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
             "t.csv: line 2: column 'robots': '5.5' is not an integer");
-  EXPECT_EQ(csv_error(with("m,pbs,5,-1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,-1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
             "t.csv: line 2: column 'seed': '-1' is not an unsigned integer");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2x,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2x,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
             "t.csv: line 2: column 'poe_task': '1.2x' is not a number");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,")),
             "t.csv: line 2: column 'wall_s': '' is not a number");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1, 3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,1, 3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
             "t.csv: line 2: column 'duration_s': ' 3600' is not a number");
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,1.5,200,900,3.5")),
+            "t.csv: line 2: column 'robots_stuck_at_end': '1.5' is not an integer");
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,,200,900,3.5")),
+            "t.csv: line 2: column 'robots_stuck_at_end': '' is not an integer");
 }
 
 TEST(TrialsCsv, OutOfRangeValuesAreErrors) {
   auto with = [](const std::string& row) { return kHeader + "\n" + row + "\n"; };
-  EXPECT_EQ(csv_error(with("m,pbs,0,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,0,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
             "t.csv: line 2: robots must be >= 1, got 0");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,-2,0,1,1,10.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,-2,0,1,1,10.5,2,200,900,3.5")),
             "t.csv: line 2: collisions_edge must be >= 0, got -2");
-  EXPECT_NE(csv_error(with("m,pbs,5,1,inf,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5"))
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,-1,200,900,3.5")),
+            "t.csv: line 2: robots_stuck_at_end must be >= 0, got -1");
+  EXPECT_NE(csv_error(with("m,pbs,5,1,inf,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5"))
                 .find("t.csv: line 2: duration_s must be a positive number"),
             std::string::npos);
-  EXPECT_EQ(csv_error(with(",pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with(",pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
             "t.csv: line 2: map must not be empty");
 }
 
@@ -222,6 +234,8 @@ TEST(TrialJson, KeysAreFormatVersionAndTheCsvColumns) {
   EXPECT_TRUE(j["robots"].is_number_integer());
   EXPECT_TRUE(j["seed"].is_number_unsigned());
   EXPECT_EQ(j["poe_avg"], 1.1523);
+  EXPECT_TRUE(j["robots_stuck_at_end"].is_number_integer());
+  EXPECT_EQ(j["robots_stuck_at_end"], 5);
 }
 
 TEST(TrialJson, RoundTripIncludingNanPoeAsNull) {
@@ -274,6 +288,15 @@ TEST(TrialJson, StrictErrorsNameSourceAndKey) {
   j = sample_trial();
   j["throughput"] = -1;
   EXPECT_EQ(error(j), "runs/t1.json: throughput must be >= 0, got -1");
+  j = sample_trial();
+  j.erase("robots_stuck_at_end");
+  EXPECT_EQ(error(j), "runs/t1.json: missing key \"robots_stuck_at_end\"");
+  j = sample_trial();
+  j["robots_stuck_at_end"] = 0.5;
+  EXPECT_EQ(error(j), "runs/t1.json: key \"robots_stuck_at_end\" must be an integer");
+  j = sample_trial();
+  j["robots_stuck_at_end"] = -2;
+  EXPECT_EQ(error(j), "runs/t1.json: robots_stuck_at_end must be >= 0, got -2");
   EXPECT_EQ(error(nlohmann::json::array()), "runs/t1.json: a trial must be a JSON object");
   EXPECT_THROW(nlohmann::json::object().get<TrialResult>(), Error);
 }

@@ -65,6 +65,7 @@ struct GroupSummary {
   int deadlocks_detected = 0;    ///< summed
   int deadlocks_resolved = 0;    ///< summed
   double longest_stuck_s = 0.0;  ///< max over trials, seconds
+  int runs_stuck_at_end = 0;     ///< trials with robots_stuck_at_end > 0
   double plan_us_p50 = 0.0;      ///< mean over trials of the per-trial median, microseconds
   double plan_us_p95 = 0.0;      ///< max over trials of the per-trial p95, microseconds
   double wall_s = 0.0;           ///< summed wall-clock simulation time, seconds

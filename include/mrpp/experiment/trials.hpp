@@ -34,6 +34,7 @@ struct TrialResult {
   int deadlocks_detected = 0;
   int deadlocks_resolved = 0;
   double longest_stuck_s = 0.0;  ///< longest time any robot waited without moving, seconds
+  int robots_stuck_at_end = 0;   ///< robots idle with a goal for over 300 s when the run ended
   double plan_us_p50 = 0.0;      ///< median planner call time, microseconds (wall clock)
   double plan_us_p95 = 0.0;      ///< 95th percentile planner call time, microseconds
   double wall_s = 0.0;           ///< wall-clock time the whole trial took to simulate, seconds
@@ -42,7 +43,7 @@ struct TrialResult {
 };
 
 /// The trials.csv header, in column order. Also the keys of the per-trial JSON object.
-inline constexpr std::array<std::string_view, 17> kTrialColumns{
+inline constexpr std::array<std::string_view, 18> kTrialColumns{
     "map",
     "planner",
     "robots",
@@ -57,6 +58,7 @@ inline constexpr std::array<std::string_view, 17> kTrialColumns{
     "deadlocks_detected",
     "deadlocks_resolved",
     "longest_stuck_s",
+    "robots_stuck_at_end",
     "plan_us_p50",
     "plan_us_p95",
     "wall_s",
@@ -71,7 +73,7 @@ inline constexpr int kTrialJsonVersion = 1;
 void write_trials_csv(std::ostream& out, const std::vector<TrialResult>& trials);
 
 /// Reads what write_trials_csv writes. Strict: the header must be exactly kTrialColumns, every
-/// row must have 17 fields, numbers must parse completely and be in range (robots >= 1, counts
+/// row must have 18 fields, numbers must parse completely and be in range (robots >= 1, counts
 /// >= 0, times >= 0); blank lines are skipped, "\r\n" is accepted. Errors are
 /// mrpp::Error("<source>: line N: ...").
 std::vector<TrialResult> read_trials_csv(std::istream& in, const std::string& source);
