@@ -23,7 +23,8 @@ void PrioritisedPlanner::plan_core(const planning::PlanningContext& ctx, plannin
 namespace {
 
 std::vector<planning::ParamSpec> pp_params() {
-  return planning::deferral_param_specs();
+  // reserve_way off: measured on Clock House, it doubles PP's runs that end with a robot stuck.
+  return planning::deferral_param_specs(false);
 }
 
 template <planning::Heuristic H>

@@ -6,7 +6,7 @@
 
 namespace mrpp::planning {
 
-std::vector<ParamSpec> deferral_param_specs() {
+std::vector<ParamSpec> deferral_param_specs(bool reserve_way_default) {
   return {
       {"deferral",
        ParamType::kBool,
@@ -28,6 +28,11 @@ std::vector<ParamSpec> deferral_param_specs() {
        "60",
        "s at most a deferred robot holds its side node",
        {}},
+      {"reserve_way",
+       ParamType::kBool,
+       reserve_way_default ? "true" : "false",
+       "a prioritised robot whose way is held reserves the free rest of it while it waits",
+       {}},
   };
 }
 
@@ -37,6 +42,7 @@ DeferralParams deferral_params_from(const ParamValues& v) {
   p.cycle_confirm_s = v.get_double("cycle_confirm_s");
   p.stall_timeout_s = v.get_double("stall_timeout_s");
   p.hold_max_s = v.get_double("hold_max_s");
+  p.reserve_way = v.get_bool("reserve_way");
   return p;
 }
 
@@ -220,9 +226,8 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
       }
     }
   }
-  // Long stalls behind a robot that stands still (idle, or parked with nothing to do).
-  // Priority goes to one starved robot at a time: several at once would be prioritised planning
-  // in id order all over again.
+  // Long stalls behind a robot that stands still (idle, or parked with nothing to do), and
+  // priority for the starved.
   bool priority_taken = false;
   for (RobotId id = 0; id < n; ++id) {
     Priority& p = priority_[id];
@@ -235,8 +240,18 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
   std::stable_sort(by_idle.begin(), by_idle.end(), [&](RobotId a, RobotId b) {
     return ctx.robots[a].idle_since < ctx.robots[b].idle_since;  // longest idle first
   });
+  // Candidates for priority, longest idle first: starved robots (nobody stands in their way, yet
+  // the others' routes keep taking it), robots that have waited twice the timeout behind robots
+  // that keep moving, and robots still stalled after twice the timeout (newcomers whose goals lie
+  // in the dead-end row it is trapped in keep taking its way).
+  struct Candidate {
+    RobotId id;
+    bool starved;
+  };
+  std::vector<Candidate> candidates;
   for (RobotId id : by_idle) {
     if (handled[id] || idle_for(ctx.robots[id]) < params_.stall_timeout_s) continue;
+    const bool long_wait = idle_for(ctx.robots[id]) >= 2.0 * params_.stall_timeout_s;
     // Only robots that stand still themselves: one that is making progress will clear the way.
     std::vector<RobotId> blockers;
     for (RobotId b : waits[id]) {
@@ -246,14 +261,7 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
       if (parked || idle_for(bv) >= params_.cycle_confirm_s) blockers.push_back(b);
     }
     if (blockers.empty()) {
-      if (waits[id].empty() && !priority_taken) {
-        // Nobody stands in its way, yet it has not moved: starved by the others' routes.
-        priority_taken = true;
-        priority_[id] = {true, ctx.robots[id].task_start_time};
-        plan.deadlocks.push_back({"starved", {id}, "priority"});
-        plan.prioritised.push_back(id);
-        handled[id] = 1;
-      }
+      if (waits[id].empty() || long_wait) candidates.push_back({id, true});
       continue;
     }
     std::vector<RobotId> group{id};
@@ -261,13 +269,31 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
     // Any of them may make way, the stalled robot too: sending it aside also clears whatever
     // else it stands in the way of (measured: better than moving blockers only).
     resolve(group, group, "stall");
-    // Stalled for twice as long: newcomers keep taking its way (robots whose goals lie in the
-    // dead-end row it is trapped in, say). Reserve its way as well, as for a starved robot.
-    if (idle_for(ctx.robots[id]) >= 2.0 * params_.stall_timeout_s && !priority_taken) {
-      priority_taken = true;
-      priority_[id] = {true, ctx.robots[id].task_start_time};
-      plan.prioritised.push_back(id);
+    if (long_wait) candidates.push_back({id, false});
+  }
+  // One at a time: several at once would be prioritised planning in id order all over again.
+  // Not a robot whose goal lies on another candidate's way: parked there after its task it would
+  // trap that robot (deeper in a dead-end row, say) for as long again; the other goes first.
+  std::erase_if(candidates, [&](const Candidate& c) { return is_deferred(c.id); });
+  if (!priority_taken && !candidates.empty()) {
+    auto traps_another = [&](RobotId x) {
+      for (const Candidate& c : candidates) {
+        if (c.id == x) continue;
+        const std::span<const NodeId> way = desired_route(ctx.robots[c.id]);
+        if (std::find(way.begin(), way.end(), ctx.robots[x].goal) != way.end()) return true;
+      }
+      return false;
+    };
+    Candidate chosen = candidates.front();
+    for (const Candidate& c : candidates) {
+      if (!traps_another(c.id)) {
+        chosen = c;
+        break;
+      }
     }
+    priority_[chosen.id] = {true, ctx.robots[chosen.id].task_start_time};
+    if (chosen.starved) plan.deadlocks.push_back({"starved", {chosen.id}, "priority"});
+    plan.prioritised.push_back(chosen.id);
   }
 
   // 3. Deferred robots, then starved ones: no goal for the planner; routed first (to the side
@@ -298,6 +324,12 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
     if (auto route = search.shortest(e.at, target, so)) {
       reserved.insert(reserved.end(), route->nodes.begin(), route->nodes.end());
       plan.paths[id] = std::move(route->nodes);
+    } else if (!is_deferred(id) && params_.reserve_way) {
+      // A prioritised robot whose way is held right now waits, but newcomers must not take the
+      // free rest of it meanwhile (the holders may still leave it: their own nodes stay free).
+      for (NodeId x : desired_route(ctx.robots[id])) {
+        if (!avoid_.contains(x)) reserved.push_back(x);
+      }
     }
   }
 }

@@ -977,4 +977,40 @@ TEST(FragmentDeferral, HeadOnDeadlockInADeadEndRow) {
   }
 }
 
+TEST(FragmentDeferral, PriorityGoesToTheTrappedRobotAndItsWayIsKept) {
+  // T waits deep in the dead-end row (d3, for h1) and P outside it (h3, for d2), both for longer
+  // than twice the stall timeout behind H, who is driving out (on d1 -> h5) and so no blocker.
+  // Both are candidates for priority; P has waited longer, but its goal d2 lies on T's way:
+  // parked there it would trap T again. T gets it. T's way is held (by H), so T waits, and with
+  // reserve_way the free rest of its way (its goal h1 included) is kept from N, at h2 for h1.
+  for (bool reserve : {true, false}) {
+    SCOPED_TRACE(reserve ? "reserve_way" : "no reserve_way");
+    Scene s(kDeadEndRow);
+    const RobotId t = s.add({.name = "T", .at = "d3", .goal = "h1", .planned = true});
+    const RobotId p =
+        s.add({.name = "P", .at = "h3", .goal = "d2", .planned = true, .idle_since = -10.0});
+    s.add({.name = "H",
+           .at = "h5",
+           .goal = "h6",
+           .leaving = "d1",
+           .remaining_length = 2.0,
+           .planned = true,
+           .idle_since = 130.0});
+    const RobotId n = s.add({.name = "N", .at = "h2", .goal = "h1", .idle_since = 130.0});
+    DeferralParams d;
+    d.reserve_way = reserve;
+    FragmentPlanner fp("fragment-space-time", FragmentOptions{}, d);
+    const Plan plan = fp.plan(s.ctx(130.0));
+    expect_safe(s.ctx(130.0), plan);
+    EXPECT_EQ(plan.prioritised, (std::vector<RobotId>{t}));
+    EXPECT_TRUE(plan.paths[t].empty());  // its way is held: it waits
+    EXPECT_TRUE(plan.paths[p].empty());  // P's way is held too
+    if (reserve) {
+      EXPECT_TRUE(plan.paths[n].empty()) << "N took T's way";
+    } else {
+      EXPECT_EQ(s.names(plan.paths[n]), (Names{"h2", "h1"}));
+    }
+  }
+}
+
 }  // namespace

@@ -35,10 +35,12 @@ struct DeferralParams {
   double stall_timeout_s = 60.0;  ///< idle time before a robot behind an idle robot counts
   double hold_max_s = 60.0;       ///< longest a deferred robot holds its side node
   double give_up_s = 120.0;       ///< a deferral whose robot cannot reach its side node ends
+  bool reserve_way = true;        ///< a prioritised robot whose way is held reserves the rest
 };
 
-/// The deferral parameters as registry parameters, shared by every planner that defers.
-std::vector<ParamSpec> deferral_param_specs();
+/// The deferral parameters as registry parameters, shared by every planner that defers (the
+/// default of `reserve_way` differs by planner: measured, see docs/planners.md).
+std::vector<ParamSpec> deferral_param_specs(bool reserve_way_default = true);
 DeferralParams deferral_params_from(const ParamValues& values);
 
 class DeferralResolver {
