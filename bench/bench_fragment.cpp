@@ -27,7 +27,6 @@
 
 #include "mid_run_state.hpp"
 #include "mrpp/map/default_map.hpp"
-#include "mrpp/map/polytunnel.hpp"
 #include "mrpp/planners/fragment.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/node_set.hpp"
@@ -125,20 +124,6 @@ void run(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots, u
   report(state, m, s, last);
 }
 
-const mrpp::map::Map& big_farm() {
-  // 10 tunnels x 20 rows x 46 nodes (460 m rows) with two-lane headlands: 10,006 nodes.
-  static const mrpp::map::Map m = [] {
-    mrpp::map::PolytunnelParams p;
-    p.name = "farm_10k";
-    p.tunnels = 10;
-    p.rows_per_tunnel = 20;
-    p.nodes_per_row = 46;
-    p.row_length = 460.0;
-    return mrpp::map::generate_polytunnel(p);
-  }();
-  return m;
-}
-
 void BM_fp_default_map_10_robots_warm(benchmark::State& state) {
   run(state, mrpp::map::default_map(), 10, 1, Cache::kWarm);
 }
@@ -149,13 +134,13 @@ void BM_fp_default_map_10_robots_fresh(benchmark::State& state) {
   run(state, mrpp::map::default_map(), 10, 1, Cache::kFresh);
 }
 void BM_fp_farm_10k_200_robots_warm(benchmark::State& state) {
-  run(state, big_farm(), 200, 2, Cache::kWarm);
+  run(state, mrpp::bench::farm_10k(), 200, 2, Cache::kWarm);
 }
 void BM_fp_farm_10k_200_robots_cold(benchmark::State& state) {
-  run(state, big_farm(), 200, 2, Cache::kCold);
+  run(state, mrpp::bench::farm_10k(), 200, 2, Cache::kCold);
 }
 void BM_fp_farm_10k_200_robots_fresh(benchmark::State& state) {
-  run(state, big_farm(), 200, 2, Cache::kFresh);
+  run(state, mrpp::bench::farm_10k(), 200, 2, Cache::kFresh);
 }
 
 // In a running simulation: 200 robots for 180 simulated seconds on the same farm (seed 1), every
@@ -164,7 +149,8 @@ void BM_fp_farm_10k_200_robots_fresh(benchmark::State& state) {
 // instances a robot or two have moved, so most filtered routes are reused.
 void BM_fp_farm_10k_200_robots_in_run(benchmark::State& state) {
   mrpp::sim::SimulationConfig cfg;
-  cfg.map = std::shared_ptr<const mrpp::map::Map>(&big_farm(), [](const mrpp::map::Map*) {});
+  cfg.map =
+      std::shared_ptr<const mrpp::map::Map>(&mrpp::bench::farm_10k(), [](const mrpp::map::Map*) {});
   cfg.fleet = mrpp::sim::uniform_fleet(200, 0.8);
   cfg.planner = "fragment-space-time";
   cfg.duration = 180.0;

@@ -16,7 +16,6 @@
 
 #include "mid_run_state.hpp"
 #include "mrpp/map/default_map.hpp"
-#include "mrpp/map/polytunnel.hpp"
 #include "mrpp/planners/pbs.hpp"
 
 namespace {
@@ -51,21 +50,8 @@ BENCHMARK(BM_pbs_default_map_10_robots)
     ->Arg(1)
     ->Unit(benchmark::kMicrosecond);
 
-const mrpp::map::Map& big_farm() {
-  static const mrpp::map::Map m = [] {
-    mrpp::map::PolytunnelParams p;
-    p.name = "farm_10k";
-    p.tunnels = 10;
-    p.rows_per_tunnel = 20;
-    p.nodes_per_row = 46;
-    p.row_length = 460.0;
-    return mrpp::map::generate_polytunnel(p);
-  }();
-  return m;
-}
-
 void BM_pbs_farm_10k_200_robots(benchmark::State& state) {
-  run(state, big_farm(), 200, 2);
+  run(state, mrpp::bench::farm_10k(), 200, 2);
 }
 BENCHMARK(BM_pbs_farm_10k_200_robots)
     ->Arg(mrpp::planners::PbsParams{}.max_attempts)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mrpp/map/map.hpp"
+#include "mrpp/map/polytunnel.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
 
@@ -65,5 +66,20 @@ struct MidRunState {
   }
   mrpp::planning::PlanningContext ctx() const { return {map, 0.0, robots}; }
 };
+
+/// The benchmarks' large farm: 10 tunnels x 20 rows x 46 nodes (460 m rows) with two-lane
+/// headlands, 10,006 nodes. Built once.
+inline const mrpp::map::Map& farm_10k() {
+  static const mrpp::map::Map m = [] {
+    mrpp::map::PolytunnelParams p;
+    p.name = "farm_10k";
+    p.tunnels = 10;
+    p.rows_per_tunnel = 20;
+    p.nodes_per_row = 46;
+    p.row_length = 460.0;
+    return mrpp::map::generate_polytunnel(p);
+  }();
+  return m;
+}
 
 }  // namespace mrpp::bench

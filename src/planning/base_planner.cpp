@@ -18,7 +18,7 @@ Plan BasePlanner::plan(const PlanningContext& ctx) {
   deferral_.update(ctx, holder_, *search_, desired, effective_, deferral_reserved_, plan);
   const PlanningContext effective{ctx.map, ctx.time, effective_};
   ctx_ = &effective;
-  pieces_ready_ = false;  // the reserved nodes are known only now
+  pieces_ready_ = sealed_ready_ = false;  // the reserved nodes are known only now
   log_freed_nodes();
   plan_core(effective, plan);
   ctx_ = nullptr;
@@ -27,7 +27,7 @@ Plan BasePlanner::plan(const PlanningContext& ctx) {
 
 void BasePlanner::begin_instance(const PlanningContext& ctx) {
   ctx_ = &ctx;
-  pieces_ready_ = false;
+  pieces_ready_ = sealed_ready_ = false;
   instance_logged_ = false;
   ++instance_;
   const map::Map& m = *ctx.map;
@@ -142,13 +142,9 @@ std::optional<routing::Route> BasePlanner::route_for_active(const RobotView& r,
 
 void BasePlanner::log_freed_nodes() {
   instance_logged_ = true;
-  const std::size_t n = map().node_count();
-  if (sealed_now_.capacity() != n) sealed_now_.resize(n);
-  sealed_now_.clear();
-  for (NodeId v : held_list_) sealed_now_.insert(v);
-  for (NodeId v : deferral_reserved_) sealed_now_.insert(v);
+  const routing::NodeSet& now = sealed();
   for (NodeId v : sealed_list_) {
-    if (!sealed_now_.contains(v)) freed_log_.push_back({instance_, v});
+    if (!now.contains(v)) freed_log_.push_back({instance_, v});
   }
   sealed_list_.assign(held_list_.begin(), held_list_.end());
   sealed_list_.insert(sealed_list_.end(), deferral_reserved_.begin(), deferral_reserved_.end());
@@ -227,23 +223,32 @@ bool BasePlanner::may_reach(const RobotView& r) {
   return false;
 }
 
+const routing::NodeSet& BasePlanner::sealed() {
+  if (!sealed_ready_) {
+    sealed_ready_ = true;
+    const std::size_t n = map().node_count();
+    if (sealed_.capacity() != n) sealed_.resize(n);
+    sealed_.clear();
+    for (NodeId v : held_list_) sealed_.insert(v);
+    for (NodeId v : deferral_reserved_) sealed_.insert(v);
+  }
+  return sealed_;
+}
+
 void BasePlanner::label_free_pieces() {
   const map::Map& m = map();
   pieces_ready_ = true;
   piece_.assign(m.node_count(), -1);
-  if (sealed_.capacity() != m.node_count()) sealed_.resize(m.node_count());
-  sealed_.clear();
-  for (NodeId n : held_list_) sealed_.insert(n);
-  for (NodeId n : deferral_reserved_) sealed_.insert(n);
+  const routing::NodeSet& sealed_now = sealed();
   std::int32_t pieces = 0;
   std::vector<NodeId>& queue = piece_queue_;
   for (NodeId s = 0; s < m.node_count(); ++s) {
-    if (piece_[s] >= 0 || sealed_.contains(s)) continue;
+    if (piece_[s] >= 0 || sealed_now.contains(s)) continue;
     queue.assign(1, s);
     piece_[s] = pieces;
     for (std::size_t i = 0; i < queue.size(); ++i) {
       for (NodeId v : m.neighbours(queue[i])) {
-        if (piece_[v] >= 0 || sealed_.contains(v)) continue;
+        if (piece_[v] >= 0 || sealed_now.contains(v)) continue;
         piece_[v] = pieces;
         queue.push_back(v);
       }

@@ -139,7 +139,6 @@ class BasePlanner : public Planner {
   bool instance_logged_ = false;     // log_freed_nodes ran for this instance (via plan())
   bool held_has_extra_ = false;      // held_ holds extra nodes beyond held and reserved
   std::vector<NodeId> sealed_list_;  // held-or-reserved nodes of the last logged instance
-  routing::NodeSet sealed_now_;
   struct Freed {
     std::uint64_t instance;
     NodeId node;
@@ -157,6 +156,9 @@ class BasePlanner : public Planner {
   bool pieces_ready_ = false;
   std::vector<std::int32_t> piece_;
   std::vector<NodeId> piece_queue_;
+  /// Every node held by a robot or reserved by deferral this instance (built once, on first use).
+  const routing::NodeSet& sealed();
+  bool sealed_ready_ = false;
   routing::NodeSet sealed_;
   std::vector<std::size_t> name_rank_;
   DeferralResolver deferral_;
