@@ -90,6 +90,9 @@ if(MRPP_BUILD_TESTS)
   # --- end of replay viewer browser test ---------------------------------------------------------
 endif()
 
+# The Python module `mrpp` (python/CMakeLists.txt: option MRPP_BUILD_PYTHON, docs/python.md).
+add_subdirectory(python)
+
 if(MRPP_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB MRPP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_*.cpp)

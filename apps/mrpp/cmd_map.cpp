@@ -12,28 +12,6 @@ namespace mrpp::cli {
 
 namespace {
 
-nlohmann::json stats_json(const map::MapStats& s) {
-  nlohmann::json hist = nlohmann::json::object();
-  for (auto [d, c] : s.degree_histogram) hist[std::to_string(d)] = c;
-  return {{"name", s.name},
-          {"nodes", s.nodes},
-          {"directed_edges", s.directed_edges},
-          {"two_way_pairs", s.two_way_pairs},
-          {"directed_length_m", s.directed_length_m},
-          {"undirected_length_m", s.undirected_length_m},
-          {"degree_histogram", hist},
-          {"share_degree_le2", s.share_degree_le2},
-          {"articulation_points", s.articulation_points},
-          {"corridors", s.corridors},
-          {"longest_corridor_m", s.longest_corridor_m},
-          {"longest_corridor_nodes", s.longest_corridor_nodes},
-          {"dead_end_corridors", s.dead_end_corridors},
-          {"crossing_pairs", s.crossing_pairs},
-          {"weak_components", s.weak_components},
-          {"edge_speed_min", s.min_max_speed},
-          {"edge_speed_max", s.max_max_speed}};
-}
-
 void print_stats(const map::MapStats& s) {
   std::string hist;
   for (auto [d, c] : s.degree_histogram)
@@ -72,7 +50,7 @@ void add_map_command(CLI::App& app) {
     const auto m = load_map(opt->file);
     const map::MapStats s = map::compute_stats(*m);
     if (opt->json) {
-      std::cout << stats_json(s).dump(2) << "\n";
+      std::cout << nlohmann::json(s).dump(2) << "\n";
     } else {
       print_stats(s);
     }

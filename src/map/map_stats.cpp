@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <nlohmann/json.hpp>
 
 namespace mrpp::map {
 
@@ -51,6 +52,28 @@ MapStats compute_stats(const Map& m) {
     }
   }
   return s;
+}
+
+void to_json(nlohmann::json& j, const MapStats& s) {
+  nlohmann::json hist = nlohmann::json::object();
+  for (auto [d, c] : s.degree_histogram) hist[std::to_string(d)] = c;
+  j = {{"name", s.name},
+       {"nodes", s.nodes},
+       {"directed_edges", s.directed_edges},
+       {"two_way_pairs", s.two_way_pairs},
+       {"directed_length_m", s.directed_length_m},
+       {"undirected_length_m", s.undirected_length_m},
+       {"degree_histogram", hist},
+       {"share_degree_le2", s.share_degree_le2},
+       {"articulation_points", s.articulation_points},
+       {"corridors", s.corridors},
+       {"longest_corridor_m", s.longest_corridor_m},
+       {"longest_corridor_nodes", s.longest_corridor_nodes},
+       {"dead_end_corridors", s.dead_end_corridors},
+       {"crossing_pairs", s.crossing_pairs},
+       {"weak_components", s.weak_components},
+       {"edge_speed_min", s.min_max_speed},
+       {"edge_speed_max", s.max_max_speed}};
 }
 
 }  // namespace mrpp::map

@@ -4,6 +4,8 @@
 #include <map>
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "mrpp/map/map.hpp"
 
 namespace mrpp::map {
@@ -28,5 +30,9 @@ struct MapStats {
 };
 
 MapStats compute_stats(const Map& m);
+
+/// The JSON object `mrpp map info --json` prints (keys sorted; the degree histogram's keys are
+/// the degrees as text). The Python module's Map.info() returns the same.
+void to_json(nlohmann::json& j, const MapStats& s);
 
 }  // namespace mrpp::map

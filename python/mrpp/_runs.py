@@ -1,0 +1,277 @@
+"""Planners, simulations and experiments."""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Callable, Iterable, Mapping, NamedTuple, Optional, Sequence, Union
+
+from . import _core
+from ._files import refuse_input, write_file
+from ._maps import Map, PathLike, _integer, _number, _text, as_map
+
+
+class PlannerParam(NamedTuple):
+    """One planner parameter: ``type`` is ``'int'``, ``'float'``, ``'bool'`` or ``'choice'``;
+    ``default`` is a value of that type; ``choices`` lists a choice's values (else empty)."""
+
+    name: str
+    type: str
+    default: Union[int, float, bool, str]
+    choices: tuple[str, ...]
+    description: str
+
+
+class PlannerInfo(NamedTuple):
+    """A registered planner: its registry name (what :func:`simulate` takes), the paper's
+    label, a one-line description and its parameters (see ``mrpp planners``)."""
+
+    name: str
+    label: str
+    description: str
+    params: tuple[PlannerParam, ...]
+
+
+def _typed_default(kind: str, text: str) -> Union[int, float, bool, str]:
+    if kind == "int":
+        return int(text)
+    if kind == "float":
+        return float(text)
+    if kind == "bool":
+        return text == "true"
+    return text
+
+
+def planners() -> list[PlannerInfo]:
+    """Every registered planner with its parameters, in the paper's order."""
+    return [
+        PlannerInfo(
+            name,
+            label,
+            description,
+            tuple(
+                PlannerParam(p, kind, _typed_default(kind, default), tuple(choices), text)
+                for p, kind, default, choices, text in params
+            ),
+        )
+        for name, label, description, params in _core.planners()
+    ]
+
+
+def _param_text(name: str, value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, str)):
+        return str(value)
+    if isinstance(value, float):
+        return repr(value)
+    raise TypeError(
+        f"planner parameter {name!r} must be a bool, int, float or str, not {type(value).__name__}"
+    )
+
+
+def _seed(value: Any, what: str = "seed") -> int:
+    seed = _integer(value, what)
+    if not 0 <= seed < 2**64:
+        raise _core.ConfigError(f"{what} must be an integer from 0 to 2^64-1, got {seed}")
+    return seed
+
+
+FleetSpec = Union[Sequence[Mapping[str, Any]], PathLike]
+
+
+def _fleet_choice(
+    robots: Optional[int], fleet: Optional[FleetSpec], speed: float, width: float
+) -> Any:
+    choice = _core.FleetChoice()
+    if fleet is None:
+        choice.robots = 10 if robots is None else _integer(robots, "robots")
+        choice.speed = _number(speed, "speed")
+        choice.width = _number(width, "width")
+        return choice
+    if robots is not None:
+        raise _core.ConfigError("give robots or fleet, not both")
+    if isinstance(fleet, (str, os.PathLike)):
+        choice.file = os.fspath(fleet)
+        return choice
+    if isinstance(fleet, Mapping) or not isinstance(fleet, Iterable):
+        raise TypeError("fleet must be a list of robot dicts or the path of a fleet file")
+    robots_list = list(fleet)
+    for i, r in enumerate(robots_list, 1):
+        if not isinstance(r, Mapping):
+            raise TypeError(f"fleet: robot #{i} must be a dict, not {type(r).__name__}")
+    # The library's fleet reader checks it, with the messages a fleet file gets.
+    choice.text = json.dumps([dict(r) for r in robots_list])
+    return choice
+
+
+def simulate(
+    map: Union[Map, PathLike, None] = None,
+    planner: str = "fragment-space-time",
+    *,
+    robots: Optional[int] = None,
+    fleet: Optional[FleetSpec] = None,
+    speed: float = 0.8,
+    width: float = 0.0,
+    duration: float = 3600.0,
+    seed: int = 1,
+    replan_interval: float = 1.0,
+    params: Optional[Mapping[str, Any]] = None,
+    trace: Union[None, bool, PathLike] = None,
+    trace_timing: bool = False,
+) -> Any:
+    """Runs one lifelong simulation (as ``mrpp simulate``) and returns its metrics.
+
+    map: an :class:`Map`, a map file's path, or None for the default map.
+    planner: a registry name (see :func:`planners`).
+    robots: that many identical robots (default 10) of ``speed`` m/s and ``width`` m, named
+        r0, r1, ...; or
+    fleet: a list of robot dicts (``name``, and optionally ``speed``, ``width``, ``type``,
+        ``attributes``, ``start``), or the path of a fleet file (YAML/JSON), as ``--fleet``.
+    duration: simulated seconds. seed: random seed of starts and tasks (the same seed gives
+        the same run, byte for byte). replan_interval: seconds between planning instances
+        while a robot waits.
+    params: planner parameters by name, e.g. ``{'deferral': False}`` (``--param``).
+    trace: None (no trace); a path: the ``mrpp-trace/1`` JSON Lines trace is written there,
+        byte for byte what ``mrpp simulate --trace`` writes (the file appears when the run is
+        done, never half-written); True: the trace events come back as a list of dicts.
+    trace_timing: record planning compute times in the trace (``--trace-timing``; the trace
+        then differs from run to run).
+
+    Returns the summary dict ``mrpp simulate --metrics-json`` writes (``throughput``,
+    ``poe_task``, ``poe_avg``, ``collisions``, ``plan_calls``, ``plan_wall_us_*``,
+    ``waiting_share``, ``tasks_per_robot``, ...); with ``trace=True`` the pair
+    ``(metrics, events)``. Raises :class:`ConfigError` / :class:`UnknownNameError` /
+    :class:`MapError` with the CLI's messages. The simulation runs without the GIL, so other
+    Python threads (or simulations) run meanwhile.
+    """
+    the_map = as_map(map)
+    choice = _fleet_choice(robots, fleet, speed, width)
+    given = {}
+    for name, value in (params or {}).items():
+        given[_text(name, "planner parameter name")] = _param_text(name, value)
+    trace_path: Optional[str] = None
+    if trace is not None and not isinstance(trace, bool):
+        if not isinstance(trace, (str, os.PathLike)):
+            raise TypeError("trace must be None, True or a path")
+        trace_path = os.fspath(trace)
+        refuse_input(trace_path, [the_map.source, choice.file], "the trace")
+    if not isinstance(trace_timing, bool):
+        raise TypeError("trace_timing must be True or False")
+    metrics_text, trace_bytes = _core.simulate(
+        the_map._handle,
+        _text(planner, "planner"),
+        choice,
+        _number(duration, "duration"),
+        _seed(seed),
+        _number(replan_interval, "replan_interval"),
+        given,
+        trace is not None and trace is not False,
+        trace_timing,
+    )
+    metrics = json.loads(metrics_text)
+    if trace_path is not None:
+        write_file(trace_path, trace_bytes)
+    elif trace is True:
+        return metrics, [json.loads(line) for line in trace_bytes.splitlines()]
+    return metrics
+
+
+def _number_list(value: Any, what: str) -> list[int]:
+    if isinstance(value, str):
+        return list(_core.parse_number_list(value, what))
+    if isinstance(value, bool):
+        raise TypeError(f"{what} must be an int, a str such as '5-10' or a list of ints")
+    if isinstance(value, int):
+        return [value]
+    if isinstance(value, Iterable):
+        return [_integer(v, what) for v in value]
+    raise TypeError(f"{what} must be an int, a str such as '5-10' or a list of ints")
+
+
+def _planner_list(value: Any) -> list[str]:
+    if isinstance(value, str):
+        if value == "all":
+            return [p.name for p in planners()]
+        return value.split(",")
+    if isinstance(value, Iterable):
+        return [_text(p, "planner") for p in value]
+    raise TypeError("planners must be 'all', a comma list or a list of planner names")
+
+
+def _trial_record(raw: dict[str, Any], columns: Sequence[str]) -> dict[str, Any]:
+    # The trials.csv columns first, in their order; anything newer after them.
+    record = {k: raw[k] for k in columns if k in raw}
+    for k, v in raw.items():
+        if k not in record and k not in ("format", "version"):
+            record[k] = v
+    return record
+
+
+def experiment(
+    map: Union[Map, PathLike, None] = None,
+    planners: Union[str, Iterable[str]] = "all",
+    robots: Union[int, str, Iterable[int]] = "5-10",
+    seeds: Union[int, str, Iterable[int]] = "1-3",
+    *,
+    duration: float = 3600.0,
+    speed: float = 0.8,
+    jobs: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> list[dict[str, Any]]:
+    """Runs the evaluation grid (as ``mrpp experiment``): every planner x fleet size x seed.
+
+    map: a :class:`Map`, a map file's path, or None for the default map.
+    planners: ``'all'``, a comma list or a list of registry names.
+    robots, seeds: an int, a text such as ``'5-10'`` or ``'1,3,5'``, or a list of ints.
+    duration: simulated seconds per trial; speed: every robot's speed, m/s.
+    jobs: trials run at once, on threads without the GIL (default: every core).
+    progress: called as ``progress(done, total)`` after each trial (from a worker thread);
+        its first exception is raised once the trials are done.
+
+    Returns one dict per trial, in grid order (planners as given, then fleet size, then seed):
+    the fields of a trials.csv row (``map``, ``planner``, ``robots``, ``seed``,
+    ``throughput``, ``poe_task``, ``poe_avg``, ``collisions_*``, ...; docs/experiments.md) in
+    column order; POE values are None for a trial that completed no task. Pass the list to
+    :func:`to_dataframe` for a pandas DataFrame.
+    """
+    the_map = as_map(map)
+    if jobs is None:
+        jobs = os.cpu_count() or 1
+    jobs = _integer(jobs, "jobs")
+    if progress is not None and not callable(progress):
+        raise TypeError("progress must be callable or None")
+    seed_list = [_seed(s, "seeds") for s in _number_list(seeds, "seeds")]
+    robot_list = _number_list(robots, "robots")
+    for r in robot_list:
+        if not -(2**31) <= r < 2**31:
+            raise _core.ConfigError(f"experiment: fleet size {r} is out of range")
+    text = _core.experiment(
+        the_map._handle,
+        _planner_list(planners),
+        robot_list,
+        seed_list,
+        _number(duration, "duration"),
+        _number(speed, "speed"),
+        jobs,
+        progress,
+    )
+    columns = _core.trial_columns()
+    return [_trial_record(t, columns) for t in json.loads(text)]
+
+
+def to_dataframe(trials: Iterable[Mapping[str, Any]]) -> Any:
+    """The trials of :func:`experiment` as a pandas DataFrame, one row per trial.
+
+    pandas is imported only here and is not a dependency of mrpp (Debian: python3-pandas).
+    Columns are in trials.csv order.
+    """
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError("mrpp.to_dataframe() needs pandas (Debian: python3-pandas)") from e
+    rows = [dict(t) for t in trials]
+    columns: list[str] = []
+    for row in rows:
+        columns.extend(k for k in row if k not in columns)
+    return pandas.DataFrame.from_records(rows, columns=columns or None)
