@@ -38,8 +38,11 @@ else()
 endif()
 message(STATUS "Python module: for ${Python_EXECUTABLE} (Python ${Python_VERSION})")
 
-# The extension links the static core, so the core is compiled position-independent.
+# The extension links the static core, so the core is compiled position-independent. Without
+# semantic interposition (nobody replaces the core's functions at load time) the compiler keeps
+# inlining and calling them directly, as in a non-PIC build.
 set_target_properties(mrpp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(mrpp_core PRIVATE -fno-semantic-interposition)
 
 set(MRPP_PYTHON_TREE ${CMAKE_BINARY_DIR}/python)
 pybind11_add_module(mrpp_python_core MODULE NO_EXTRAS src/core_module.cpp)

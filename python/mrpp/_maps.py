@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import json
 import numbers
 import operator
@@ -217,9 +218,21 @@ def generate_polytunnel(**params: Any) -> Map:
     return Map(_core.generate_polytunnel(given))
 
 
+# The knobs and their defaults come from the library; help() and inspect show them.
 generate_polytunnel.__doc__ = (generate_polytunnel.__doc__ or "").replace(
     "{params}",
     "\n    ".join(f"{k} = {v!r}" for k, v in _POLYTUNNEL_DEFAULTS.items()),
+)
+setattr(
+    generate_polytunnel,
+    "__signature__",
+    inspect.Signature(
+        [
+            inspect.Parameter(k, inspect.Parameter.KEYWORD_ONLY, default=v)
+            for k, v in _POLYTUNNEL_DEFAULTS.items()
+        ],
+        return_annotation=Map,
+    ),
 )
 
 
