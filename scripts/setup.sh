@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs, from Debian's packages and only when missing, everything mrpp needs to build, test,
 # draw figures and run the browser test. Run as root on Debian 12. Safe to run again.
+# The Python module needs pybind11-dev and python3-dev; its tests also use python3-pytest and
+# python3-pandas (the module itself never needs pandas).
 set -euo pipefail
 
 packages=(
@@ -8,6 +10,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-yaml
+  pybind11-dev python3-dev python3-pytest python3-pandas
   parallel chromium
 )
 # Node.js and npm drive the browser test; keep a Node that is already installed.

@@ -5,8 +5,8 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup.sh"
 
-echo "== Release build and every test"
-bash "$root/scripts/build.sh" "$root/build"
+echo "== Release build and every test (the Python module's too: label python)"
+bash "$root/scripts/build.sh" "$root/build" -DMRPP_BUILD_PYTHON=ON
 (cd "$root/build" && ctest --output-on-failure -j "$(nproc)" --timeout 900)
 
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build, unit tests"

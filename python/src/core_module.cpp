@@ -142,19 +142,23 @@ struct PolytunnelField {
 std::size_t count_value(py::handle v, const char* name) {
   const auto n = v.cast<long long>();
   if (n < 0)
-    throw MapError("polytunnel generator", fmt::format("{} must not be negative (got {})", name, n));
+    throw MapError("polytunnel generator",
+                   fmt::format("{} must not be negative (got {})", name, n));
   return static_cast<std::size_t>(n);
 }
 
-#define MRPP_COUNT_FIELD(f)                                                                     \
-  PolytunnelField {                                                                             \
-    #f, [](const map::PolytunnelParams& p) -> py::object { return py::int_(p.f); },             \
-        [](map::PolytunnelParams& p, py::handle v) { p.f = count_value(v, #f); }                \
+#define MRPP_COUNT_FIELD(f)                                                                       \
+  PolytunnelField {                                                                               \
+#f, [](const map::PolytunnelParams& p)                                                        \
+             -> py::object { return py::int_(p.f); },                                             \
+                                                   [](map::PolytunnelParams & p,                  \
+                                                      py::handle v) { p.f = count_value(v, #f); } \
   }
-#define MRPP_VALUE_FIELD(f, T)                                                                  \
-  PolytunnelField {                                                                             \
-    #f, [](const map::PolytunnelParams& p) -> py::object { return py::cast(p.f); },             \
-        [](map::PolytunnelParams& p, py::handle v) { p.f = v.cast<T>(); }                       \
+#define MRPP_VALUE_FIELD(f, T)                                                                \
+  PolytunnelField {                                                                           \
+#f, [](const map::PolytunnelParams& p)                                                    \
+             -> py::object { return py::cast(p.f); }, [](map::PolytunnelParams & p,           \
+                                                         py::handle v) { p.f = v.cast<T>(); } \
   }
 
 const std::vector<PolytunnelField>& polytunnel_fields() {
@@ -166,19 +170,19 @@ const std::vector<PolytunnelField>& polytunnel_fields() {
       MRPP_VALUE_FIELD(row_length, double),
       MRPP_VALUE_FIELD(row_spacing, double),
       MRPP_VALUE_FIELD(tunnel_spacing, double),
-      PolytunnelField{
-          "row_ends",
-          [](const map::PolytunnelParams& p) -> py::object {
-            return py::str(std::string(map::to_string(p.row_ends)));
-          },
-          [](map::PolytunnelParams& p, py::handle v) {
-            const auto text = v.cast<std::string>();
-            const auto ends = map::parse_row_ends(text);
-            if (!ends)
-              throw MapError("polytunnel generator",
-                             fmt::format("row_ends must be 'open' or 'dead-end', got '{}'", text));
-            p.row_ends = *ends;
-          }},
+      PolytunnelField{"row_ends",
+                      [](const map::PolytunnelParams& p) -> py::object {
+                        return py::str(std::string(map::to_string(p.row_ends)));
+                      },
+                      [](map::PolytunnelParams& p, py::handle v) {
+                        const auto text = v.cast<std::string>();
+                        const auto ends = map::parse_row_ends(text);
+                        if (!ends)
+                          throw MapError(
+                              "polytunnel generator",
+                              fmt::format("row_ends must be 'open' or 'dead-end', got '{}'", text));
+                        p.row_ends = *ends;
+                      }},
       MRPP_COUNT_FIELD(headland_lanes),
       MRPP_VALUE_FIELD(headland_diagonals, bool),
       MRPP_VALUE_FIELD(headland_offset, double),
@@ -241,8 +245,8 @@ py::list planners() {
   for (const planning::PlannerInfo& p : planning::planner_registry()) {
     py::list params;
     for (const planning::ParamSpec& s : p.params) {
-      params.append(py::make_tuple(s.name, type_name(s.type), s.default_value, s.choices,
-                                   s.description));
+      params.append(
+          py::make_tuple(s.name, type_name(s.type), s.default_value, s.choices, s.description));
     }
     out.append(py::make_tuple(p.name, p.label, p.description, params));
   }
@@ -265,9 +269,9 @@ std::vector<sim::RobotSpec> make_fleet(const FleetChoice& f) {
   if (f.text) return sim::parse_fleet(*f.text, f.source);
   require_positive(f.speed, "speed", "m/s");
   if (!(f.width >= 0.0) || !std::isfinite(f.width))
-    throw ConfigError(fmt::format("width must be a non-negative number of metres, got {}", f.width));
-  if (f.robots < 1)
-    throw ConfigError(fmt::format("robots must be at least 1, got {}", f.robots));
+    throw ConfigError(
+        fmt::format("width must be a non-negative number of metres, got {}", f.width));
+  if (f.robots < 1) throw ConfigError(fmt::format("robots must be at least 1, got {}", f.robots));
   return sim::uniform_fleet(f.robots, f.speed, f.width);
 }
 
@@ -300,10 +304,10 @@ py::tuple simulate(const MapHandle& map, const std::string& planner, const Fleet
 // ---- experiments -----------------------------------------------------------------------------
 
 /// The trials as a JSON array of the per-trial objects (`mrpp trial` files), in grid order.
-std::string experiment(const std::shared_ptr<MapHandle>& map, std::vector<std::string> planners,
-                       std::vector<int> robots, std::vector<std::uint64_t> seeds, double duration,
-                       double speed, int jobs,
-                       const std::optional<std::function<void(std::size_t, std::size_t)>>& progress) {
+std::string experiment(
+    const std::shared_ptr<MapHandle>& map, std::vector<std::string> planners,
+    std::vector<int> robots, std::vector<std::uint64_t> seeds, double duration, double speed,
+    int jobs, const std::optional<std::function<void(std::size_t, std::size_t)>>& progress) {
   experiment::ExperimentSpec spec;
   spec.map = map->map;
   spec.map_file = map->source;
@@ -384,7 +388,9 @@ PYBIND11_MODULE(_core, m) {
       .def("columns", &map_columns, "Packed node and edge columns for numpy.frombuffer.")
       .def(
           "info_json",
-          [](const MapHandle& h) { return nlohmann::json(mrpp::map::compute_stats(*h.map)).dump(2); },
+          [](const MapHandle& h) {
+            return nlohmann::json(mrpp::map::compute_stats(*h.map)).dump(2);
+          },
           "`mrpp map info --json` as text.")
       .def("shortest_route", &mp::shortest_route, py::arg("from_node"), py::arg("to_node"),
            py::arg("speed"), py::arg("by"))
@@ -439,6 +445,6 @@ PYBIND11_MODULE(_core, m) {
         py::arg("seeds"), py::arg("duration"), py::arg("speed"), py::arg("jobs"),
         py::arg("progress"));
   m.def("trial_columns", &trial_columns, "The trials.csv columns, in order.");
-  m.def("parse_number_list", &mrpp::experiment::parse_number_list, py::arg("text"),
-        py::arg("what"), "'5-10', '5,7,9' or '3' as a list of numbers.");
+  m.def("parse_number_list", &mrpp::experiment::parse_number_list, py::arg("text"), py::arg("what"),
+        "'5-10', '5,7,9' or '3' as a list of numbers.");
 }
