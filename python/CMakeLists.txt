@@ -24,12 +24,17 @@ if(MRPP_SANITIZE)
 endif()
 
 set(Python_EXECUTABLE ${MRPP_PYTHON})
+# pybind11 is looked for only once Python is found: it then uses that interpreter (its FindPython
+# mode) instead of searching PATH for one of its own.
+set(PYBIND11_FINDPYTHON ON)
 if(MRPP_BUILD_PYTHON STREQUAL "ON")
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 2.10 CONFIG REQUIRED)
 else()
   find_package(Python 3.9 QUIET COMPONENTS Interpreter Development.Module)
-  find_package(pybind11 2.10 CONFIG QUIET)
+  if(Python_FOUND)
+    find_package(pybind11 2.10 CONFIG QUIET)
+  endif()
   if(NOT Python_FOUND OR NOT pybind11_FOUND)
     message(STATUS "Python module: skipped (needs pybind11-dev and python3-dev for "
                    "${MRPP_PYTHON}; scripts/setup.sh installs them)")

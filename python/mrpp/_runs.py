@@ -122,7 +122,7 @@ def simulate(
 ) -> Any:
     """Runs one lifelong simulation (as ``mrpp simulate``) and returns its metrics.
 
-    map: an :class:`Map`, a map file's path, or None for the default map.
+    map: a :class:`Map`, a map file's path, or None for the default map.
     planner: a registry name (see :func:`planners`).
     robots: that many identical robots (default 10) of ``speed`` m/s and ``width`` m, named
         r0, r1, ...; or

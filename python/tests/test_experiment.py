@@ -129,6 +129,10 @@ def test_to_dataframe_has_a_row_per_trial_in_column_order():
     # Trials without tasks have no POE: missing in the frame.
     assert df["poe_avg"].isna().tolist() == [t["poe_avg"] is None for t in trials]
     assert list(mrpp.to_dataframe([]).columns) == []
+    with pytest.raises(TypeError):
+        mrpp.to_dataframe(5)
+    with pytest.raises((TypeError, ValueError)):
+        mrpp.to_dataframe([5])
 
 
 def test_pandas_is_needed_only_by_to_dataframe(monkeypatch):

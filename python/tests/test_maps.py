@@ -50,6 +50,10 @@ def test_nodes_and_edges_are_the_file_s(tmp_path):
     assert edges["a", "b"].envelope_width == math.inf
     assert edges["a", "b"].action == "move_base" and edges["a", "b"].restriction == "True"
     assert m.node("c") == mrpp.Node("c", 4.0, -4.0, ())
+    with pytest.raises(mrpp.UnknownNameError, match="map 'tiny': no node named 'e'"):
+        m.node("e")
+    with pytest.raises(TypeError):
+        m.node(1)
     assert repr(m) == "<mrpp.Map 'tiny': 4 nodes, 5 directed edges>"
     # The records are copies: changing the list leaves the map alone.
     m.nodes.clear()
