@@ -10,8 +10,10 @@
 #include <fmt/ranges.h>
 
 #include "commands.hpp"
+#include "mrpp/core/text.hpp"
 #include "mrpp/experiment/aggregate.hpp"
 #include "mrpp/experiment/planner_names.hpp"
+#include "mrpp/io/files.hpp"
 
 namespace mrpp::cli {
 
@@ -37,11 +39,24 @@ void add_aggregate_command(CLI::App& app) {
     for (const auto& in : opt->inputs) a.inputs.emplace_back(in);
     a.out_dir = opt->out.empty() ? a.inputs.front() : std::filesystem::path(opt->out);
     a.plots = !opt->no_plots;
+    // A file named as an input may not be one of the outputs (folders are searched, and the
+    // outputs inside them skipped).
+    std::vector<files::NamedPath> inputs, outputs;
+    for (const auto& in : opt->inputs) inputs.push_back({"DIR", in});
+    for (const char* f : {"trials.csv", "summary.md", "summary.json"})
+      outputs.push_back({"--out", a.out_dir / f});
+    outputs.push_back({"--out", a.out_dir / files::kManifestName});
+    if (a.plots) {
+      for (std::string_view f : experiment::kFigureFiles)
+        outputs.push_back({"--out", a.out_dir / f});
+    }
+    files::check_distinct(inputs, outputs);
     const auto report = experiment::aggregate(a, [](std::string_view msg) {
-      std::fprintf(stderr, "mrpp aggregate: %.*s\n", static_cast<int>(msg.size()), msg.data());
+      std::fprintf(stderr, "mrpp aggregate: %s\n", text::one_line(msg).c_str());
     });
     for (const auto& p : report.collected.files_ignored) {
-      std::fprintf(stderr, "mrpp aggregate: ignored %s (not a trial file)\n", p.string().c_str());
+      std::fprintf(stderr, "mrpp aggregate: ignored %s (not a trial file)\n",
+                   text::one_line(p.string()).c_str());
     }
     const auto& tot = report.summary.totals;
     if (!tot.collision_trials.empty()) {
@@ -51,9 +66,9 @@ void add_aggregate_command(CLI::App& app) {
                    tot.collisions_other, tot.collision_trials.size());
       for (const auto& t : tot.collision_trials) {
         std::fprintf(stderr, "  %s, %s, %d robots, seed %llu: %d node, %d edge, %d crossing\n",
-                     t.map.c_str(), t.planner.c_str(), t.robots,
-                     static_cast<unsigned long long>(t.seed), t.collisions_node, t.collisions_edge,
-                     t.collisions_crossing);
+                     text::one_line(t.map, 200).c_str(), text::one_line(t.planner, 200).c_str(),
+                     t.robots, static_cast<unsigned long long>(t.seed), t.collisions_node,
+                     t.collisions_edge, t.collisions_crossing);
       }
     }
     if (!tot.unresolved_trials.empty()) {
@@ -65,7 +80,7 @@ void add_aggregate_command(CLI::App& app) {
                 fmt::format("aggregated {} trials ({} planners, fleet sizes {}, {} seeds) "
                             "into {}",
                             tot.trials, tot.planners.size(), fmt::join(tot.fleet_sizes, ","),
-                            tot.seeds.size(), a.out_dir.string())
+                            tot.seeds.size(), text::one_line(a.out_dir.string()))
                     .c_str());
   });
 }

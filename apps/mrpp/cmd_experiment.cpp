@@ -6,18 +6,19 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "commands.hpp"
 #include "map_loading.hpp"
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
 #include "mrpp/experiment/aggregate.hpp"
 #include "mrpp/experiment/runner.hpp"
+#include "mrpp/io/files.hpp"
 #include "mrpp/planning/planner.hpp"
-#include "output_file.hpp"
 #include "validators.hpp"
 
 namespace mrpp::cli {
@@ -33,11 +34,13 @@ void add_grid_options(CLI::App* cmd, GridOptions& g) {
   cmd->add_option("--map", g.map_file, "map file (default: the embedded default map)");
   cmd->add_option("--planners", g.planners, "'all' or a comma list of planner names")
       ->capture_default_str();
-  cmd->add_option("--robots", g.robots, "fleet sizes, e.g. 5-10 or 5,10")->capture_default_str();
-  cmd->add_option("--seeds", g.seeds, "seeds, e.g. 1-10")->capture_default_str();
-  cmd->add_option("--duration", g.duration, "simulated seconds per trial")
+  cmd->add_option("--robots", g.robots, "fleet sizes from 1 to 10000, e.g. 5-10 or 5,10")
+      ->capture_default_str();
+  cmd->add_option("--seeds", g.seeds, "seeds from 0 to 2^63-1, e.g. 1-10")->capture_default_str();
+  cmd->add_option("--duration", g.duration,
+                  "simulated seconds per trial (above 0, at most 1000000)")
       ->capture_default_str()
-      ->check(positive_number());
+      ->check(number_in(0.0, kMaxDuration, true));
   cmd->add_option("--speed", g.speed, "robot speed, m/s")
       ->capture_default_str()
       ->check(positive_number());
@@ -57,12 +60,10 @@ experiment::ExperimentSpec make_spec(const GridOptions& g) {
       rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
     }
   }
-  for (auto v : experiment::parse_number_list(g.robots, "--robots"))
+  for (auto v : experiment::parse_number_list(g.robots, "--robots", 1, kMaxRobots))
     s.robots.push_back(static_cast<int>(v));
-  for (auto v : experiment::parse_number_list(g.seeds, "--seeds")) {
-    if (v < 0) throw ConfigError("--seeds: seeds must not be negative");
+  for (auto v : experiment::parse_number_list(g.seeds, "--seeds", 0))
     s.seeds.push_back(static_cast<std::uint64_t>(v));
-  }
   s.duration_s = g.duration;
   s.speed = g.speed;
   return s;
@@ -107,56 +108,77 @@ void add_experiment_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "experiment", "Run the paper's evaluation: every planner x fleet size x seed, in parallel");
   add_grid_options(cmd, opt->grid);
-  cmd->add_option("--jobs", opt->jobs, "trials run at once")
+  cmd->add_option("--jobs", opt->jobs, "trials run at once (1 to 256)")
       ->capture_default_str()
-      ->check(positive_number());
+      ->check(whole_number(1, 256));
   cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
   cmd->add_flag("--no-plots", opt->no_plots, "skip the figures");
   cmd->add_option("--emit-jobs", opt->emit_jobs,
                   "write one shell command per trial to this file instead of running them (for "
                   "GNU parallel or a Slurm array; then `mrpp aggregate OUT/trials`)");
   cmd->callback([opt] {
+    namespace fs = std::filesystem;
+    const fs::path out_dir(opt->out);
+    // Before any work: the outputs are neither the map nor each other, and can be written.
+    std::vector<files::NamedPath> outputs{{"--emit-jobs", opt->emit_jobs}};
+    if (opt->emit_jobs.empty()) {
+      for (const char* f : {"trials.csv", "summary.md", "summary.json"}) {
+        outputs.push_back({"--out", out_dir / f});
+      }
+      outputs.push_back({"--out", out_dir / files::kManifestName});
+      if (!opt->no_plots) {
+        for (std::string_view f : experiment::kFigureFiles)
+          outputs.push_back({"--out", out_dir / f});
+      }
+    }
+    files::check_distinct({{"--map", opt->grid.map_file}}, outputs);
     experiment::ExperimentSpec spec = make_spec(opt->grid);
     spec.jobs = opt->jobs;
     experiment::validate_spec(spec);
     if (!opt->emit_jobs.empty()) {
-      const auto self = std::filesystem::canonical("/proc/self/exe");
-      const auto lines = experiment::trial_commands(spec, self, opt->out);
-      std::filesystem::create_directories(std::filesystem::path(opt->out) / "trials");
-      AtomicOutput out(opt->emit_jobs);
+      const auto lines = experiment::trial_commands(spec, files::running_executable(), out_dir);
+      files::OutputFile out(opt->emit_jobs, "job list");
+      files::make_folders(out_dir / "trials");
       for (const auto& l : lines) out.stream() << l << "\n";
       out.commit();
       std::printf(
           "wrote %zu trial commands to %s; run them, then: mrpp aggregate %s/trials --out %s\n",
-          lines.size(), opt->emit_jobs.c_str(), opt->out.c_str(), opt->out.c_str());
+          lines.size(), text::one_line(opt->emit_jobs).c_str(), text::one_line(opt->out).c_str(),
+          text::one_line(opt->out).c_str());
       return;
     }
+    // OUT and a private staging folder in it exist before the first trial, so a read-only or
+    // impossible --out stops the run now, not after every trial has run.
+    std::error_code ec;
+    const bool made_out = !fs::exists(out_dir, ec);
+    files::make_folders(out_dir);
+    struct RemoveIfEmpty {  // a failed run leaves no empty OUT behind
+      const fs::path& dir;
+      bool active;
+      ~RemoveIfEmpty() {
+        std::error_code ignored;
+        if (active && fs::is_empty(dir, ignored)) fs::remove(dir, ignored);
+      }
+    } cleanup{out_dir, made_out};
+    for (std::size_t i = 1; i < outputs.size(); ++i)
+      files::check_writable(outputs[i].path, "output");
+    files::StagingDir staging(out_dir, "mrpp-experiment");
+
     ProgressBar bar;
     const auto results = experiment::run_experiment(
         spec, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
-    // Stage the trials outside OUT, then let aggregate write every output atomically.
-    const auto staging = std::filesystem::temp_directory_path() /
-                         fmt::format("mrpp-experiment-{}", static_cast<long>(getpid()));
-    std::filesystem::create_directories(staging);
-    {
-      std::ofstream csv(staging / "trials.csv");
-      experiment::write_trials_csv(csv, results);
-    }
+    std::ostringstream csv;
+    experiment::write_trials_csv(csv, results);
+    files::write_file(staging.file("trials.csv"), csv.str(), "trials.csv");
     experiment::AggregateOptions a;
-    a.inputs = {staging};
-    a.out_dir = opt->out;
+    a.inputs = {staging.path()};
+    a.out_dir = out_dir;
     a.plots = !opt->no_plots;
-    experiment::AggregateReport report;
-    try {
-      report = experiment::aggregate(a);
-    } catch (...) {
-      std::filesystem::remove_all(staging);
-      throw;
-    }
-    std::filesystem::remove_all(staging);
+    const experiment::AggregateReport report = experiment::aggregate(a);
+    cleanup.active = false;
     std::cout << experiment::render_summary_md(report.summary);
-    std::printf("\nwrote %s/{trials.csv,summary.md,summary.json%s}\n", opt->out.c_str(),
-                a.plots ? ",fig_*.png,fig_*.svg" : "");
+    std::printf("\nwrote %s/{trials.csv,summary.md,summary.json,manifest.json%s}\n",
+                text::one_line(opt->out).c_str(), a.plots ? ",fig_*.png,fig_*.svg" : "");
   });
 }
 
@@ -172,16 +194,22 @@ void add_trial_command(CLI::App& app) {
       app.add_subcommand("trial", "Run one experiment trial and write its result as JSON");
   cmd->add_option("--map", opt->grid.map_file, "map file (default: the embedded default map)");
   cmd->add_option("--planner", opt->planner, "planner name")->required();
-  cmd->add_option("--robots", opt->robots, "fleet size")->required()->check(positive_number());
-  cmd->add_option("--seed", opt->seed, "seed")->required();
-  cmd->add_option("--duration", opt->grid.duration, "simulated seconds")
+  cmd->add_option("--robots", opt->robots, "fleet size (1 to 10000)")
+      ->required()
+      ->check(whole_number(1, kMaxRobots));
+  cmd->add_option("--seed", opt->seed, "seed (0 to 2^64-1)")->required()->check(seed_number());
+  cmd->add_option("--duration", opt->grid.duration, "simulated seconds (above 0, at most 1000000)")
       ->capture_default_str()
-      ->check(positive_number());
+      ->check(number_in(0.0, kMaxDuration, true));
   cmd->add_option("--speed", opt->grid.speed, "robot speed, m/s")
       ->capture_default_str()
       ->check(positive_number());
   cmd->add_option("--out", opt->out, "trial JSON file to write")->required();
   cmd->callback([opt] {
+    files::check_distinct({{"--map", opt->grid.map_file}}, {{"--out", opt->out}});
+    const std::filesystem::path out(opt->out);
+    if (out.has_parent_path()) files::make_folders(out.parent_path());
+    files::OutputFile file(out, "trial file");
     experiment::ExperimentSpec spec;
     spec.map = load_map(opt->grid.map_file);
     spec.map_file = opt->grid.map_file;
@@ -195,9 +223,6 @@ void add_trial_command(CLI::App& app) {
         experiment::run_trial(spec, {opt->planner, opt->robots, opt->seed});
     nlohmann::json j;
     experiment::to_json(j, t);
-    const std::filesystem::path out(opt->out);
-    if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-    AtomicOutput file(out);
     file.stream() << j.dump(2) << "\n";
     file.commit();
   });

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "mrpp/core/text.hpp"
 #include "mrpp/io/tmap2.hpp"
 #include "mrpp/map/default_map.hpp"
 #include "mrpp/map/polytunnel.hpp"
@@ -63,8 +64,9 @@ void add_polytunnel_command(CLI::App& generate) {
     opt->params.row_ends = map::parse_row_ends(opt->row_ends).value_or(map::RowEnds::kOpen);
     const map::Map m = map::generate_polytunnel(opt->params);
     io::write_tmap2(m, std::filesystem::path(opt->output));
-    fmt::print("wrote {}: {} nodes, {} directed edges, {:.1f} m of path\n", opt->output,
-               m.node_count(), m.edge_count(), m.total_undirected_length());
+    fmt::print("wrote {}: {} nodes, {} directed edges, {:.1f} m of path\n",
+               text::one_line(opt->output), m.node_count(), m.edge_count(),
+               m.total_undirected_length());
   });
 }
 

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "map_loading.hpp"
+#include "mrpp/core/text.hpp"
 #include "mrpp/map/map_stats.hpp"
 
 namespace mrpp::cli {
@@ -38,7 +39,7 @@ void print_stats(const map::MapStats& s) {
   std::string hist;
   for (auto [d, c] : s.degree_histogram)
     hist += fmt::format("{}{}:{}", hist.empty() ? "" : " ", d, c);
-  fmt::print("map                  {}\n", s.name);
+  fmt::print("map                  {}\n", text::one_line(s.name, 200));
   fmt::print("nodes                {}\n", s.nodes);
   fmt::print("directed edges       {} ({} two-way pairs)\n", s.directed_edges, s.two_way_pairs);
   fmt::print("length               {:.1f} m directed, {:.1f} m undirected\n", s.directed_length_m,

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "map_loading.hpp"
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
 #include "mrpp/routing/route_search.hpp"
 #include "validators.hpp"
 
@@ -34,11 +35,11 @@ void add_route_command(CLI::App& app) {
     so.speed = opt->speed;
     const auto r = search.shortest(from, to, so);
     if (!r)
-      throw Error(
-          fmt::format("no route from '{}' to '{}' on map '{}'", opt->from, opt->to, m->name()));
+      throw Error(fmt::format("no route from {} to {} on map {}", text::quoted(opt->from),
+                              text::quoted(opt->to), text::quoted(m->name())));
     std::string names;
     for (NodeId n : r->nodes)
-      names += fmt::format("{}{}", names.empty() ? "" : " ", m->node(n).name);
+      names += fmt::format("{}{}", names.empty() ? "" : " ", text::one_line(m->node(n).name, 200));
     fmt::print("route   {}\n", names);
     fmt::print("nodes   {}\n", r->nodes.size());
     fmt::print("length  {:.2f} m\n", r->length);

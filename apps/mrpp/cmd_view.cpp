@@ -6,6 +6,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "mrpp/core/text.hpp"
+#include "mrpp/io/files.hpp"
 #include "mrpp/viewer/replay.hpp"
 
 namespace mrpp::cli {
@@ -23,13 +25,13 @@ void add_view_command(CLI::App& app) {
   cmd->add_option("trace", opt->trace, "Trace file (JSON Lines, as written by simulate --trace)")
       ->required();
   cmd->add_option("-o,--output", opt->out,
-                  "Output HTML file (default: TRACE with extension .html)");
+                  "Output HTML file (default: TRACE with extension .html; '-': standard output)");
   cmd->callback([opt]() {
     const std::filesystem::path trace(opt->trace);
     std::filesystem::path out(opt->out);
     if (out.empty()) out = std::filesystem::path(trace).replace_extension(".html");
     viewer::write_replay_html(trace, out);
-    std::printf("%s\n", out.string().c_str());
+    if (!files::is_stdout(out)) std::printf("%s\n", text::one_line(out.string()).c_str());
   });
 }
 

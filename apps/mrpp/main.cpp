@@ -4,10 +4,20 @@
 
 #include "commands.hpp"
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
+#include "mrpp/io/files.hpp"
 
 namespace {
 
+/// One line on stderr, whatever the message holds: messages quote what comes from files, and
+/// this is the last guard against a newline, a terminal escape or a megabyte-long name.
+void say(const std::string& message) {
+  std::fprintf(stderr, "mrpp: %s\n", mrpp::text::one_line(message, 2000).c_str());
+}
+
 int run(int argc, char** argv) {
+  // An interrupted run leaves no temporary file or staging folder behind.
+  mrpp::files::install_signal_cleanup();
   CLI::App app{"mrpp: multi-robot route planning on the topological maps of farms"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "mrpp 0.1.0");
@@ -29,13 +39,13 @@ int run(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line, exit 2, as for every other bad input.
-    std::fprintf(stderr, "mrpp: %s\n", e.what());
+    say(e.what());
     return 2;
   } catch (const mrpp::Error& e) {
-    std::fprintf(stderr, "mrpp: %s\n", e.what());
+    say(e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "mrpp: internal error: %s\n", e.what());
+    say(std::string("internal error: ") + e.what());
     return 3;
   }
   return 0;

@@ -1,6 +1,5 @@
 #include "mrpp/experiment/aggregate.hpp"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,7 +16,9 @@
 #include <nlohmann/json.hpp>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
 #include "mrpp/experiment/planner_names.hpp"
+#include "mrpp/io/files.hpp"
 
 namespace mrpp::experiment {
 namespace {
@@ -103,59 +104,6 @@ std::vector<T> sorted_unique(std::vector<T> v) {
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
   return v;
-}
-
-// ---- files ---------------------------------------------------------------------------------
-
-void write_text_file(const fs::path& p, std::string_view text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  if (!out) throw Error(fmt::format("{}: cannot create", p.string()));
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) throw Error(fmt::format("{}: write failed", p.string()));
-}
-
-/// Removes a staging folder on scope exit unless released.
-class StagingDir {
- public:
-  explicit StagingDir(fs::path p) : path_(std::move(p)) {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-    if (!fs::create_directories(path_, ec) || ec) {
-      throw Error(fmt::format("{}: cannot create staging folder: {}", path_.string(),
-                              ec ? ec.message() : "already exists"));
-    }
-  }
-  StagingDir(const StagingDir&) = delete;
-  StagingDir& operator=(const StagingDir&) = delete;
-  ~StagingDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  out += '\'';
-  return out;
-}
-
-fs::path self_exe_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return {};
-  return exe.parent_path();
 }
 
 /// The last non-empty line of `text`.
@@ -739,7 +687,12 @@ json summary_to_json(const Summary& s) {
 fs::path find_plot_script() {
   constexpr const char* kScript = "plot_figures.py";
   std::vector<fs::path> candidates;
-  const fs::path exe_dir = self_exe_dir();
+  fs::path exe_dir;
+  try {
+    exe_dir = files::running_executable().parent_path();
+  } catch (const files::FileError&) {
+    // Only the source tree's copy is left to try.
+  }
   if (!exe_dir.empty()) {
     candidates.push_back(exe_dir / kScript);
     candidates.push_back(exe_dir / "scripts" / kScript);
@@ -768,18 +721,17 @@ void draw_figures(const fs::path& trials_csv, const fs::path& out_dir, const fs:
         python.string()));
   }
   const fs::path script = find_plot_script();
-  const std::string cmd =
-      fmt::format("{} {} {} {} 2>&1", shell_quote(python.string()), shell_quote(script.string()),
-                  shell_quote(trials_csv.string()), shell_quote(out_dir.string()));
-  std::FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) throw Error(fmt::format("draw figures: cannot run {}", python.string()));
-  std::string output;
-  std::array<char, 4096> buf{};
-  std::size_t got = 0;
-  while ((got = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) output.append(buf.data(), got);
-  const int status = ::pclose(pipe);
-  if (status == -1) throw Error(fmt::format("draw figures: cannot run {}", python.string()));
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  files::ProcessOptions run;
+  run.merge_stderr = true;
+  files::ProcessResult r;
+  try {
+    r = files::run_process(
+        {python.string(), script.string(), trials_csv.string(), out_dir.string()}, run);
+  } catch (const files::FileError& e) {
+    throw Error(fmt::format("draw figures: {}", e.what()));
+  }
+  const std::string& output = r.out;
+  const int code = r.signal != 0 ? 128 + r.signal : r.exit_code;
   // plot_figures.py exits 3 when matplotlib cannot be imported.
   if (code == 3) {
     throw Error(fmt::format(
@@ -790,7 +742,7 @@ void draw_figures(const fs::path& trials_csv, const fs::path& out_dir, const fs:
   if (code != 0) {
     const std::string why = last_line(output);
     throw Error(fmt::format("draw figures: {} failed (exit {}){}{}", script.string(), code,
-                            why.empty() ? "" : ": ", why));
+                            why.empty() ? "" : ": ", text::one_line(why, 300)));
   }
   for (std::string_view f : kFigureFiles) {
     if (!fs::is_regular_file(out_dir / f, ec) || fs::file_size(out_dir / f, ec) == 0) {
@@ -815,8 +767,9 @@ AggregateReport aggregate(const AggregateOptions& opt, const ProgressFn& progres
   }
 
   AggregateReport report;
-  std::vector<SourcedTrial> sourced =
-      collect_trials(opt.inputs, {out / "trials.csv", out / "summary.json"}, &report.collected);
+  std::vector<SourcedTrial> sourced = collect_trials(
+      opt.inputs, {out / "trials.csv", out / "summary.json", out / files::kManifestName},
+      &report.collected);
   say(fmt::format(
       "read {} trials from {} files{}", sourced.size(), report.collected.files_read.size(),
       report.collected.files_ignored.empty()
@@ -840,23 +793,23 @@ AggregateReport aggregate(const AggregateOptions& opt, const ProgressFn& progres
 
   fs::create_directories(out, ec);
   if (ec) throw Error(fmt::format("{}: cannot create: {}", out.string(), ec.message()));
-  StagingDir staging(out / fmt::format(".mrpp-aggregate-{}", static_cast<long>(::getpid())));
-  std::vector<std::string> files{"trials.csv", "summary.md", "summary.json"};
-  write_text_file(staging.path() / "trials.csv", csv.str());
-  write_text_file(staging.path() / "summary.md", md);
-  write_text_file(staging.path() / "summary.json", js);
+  // Everything is made in a private staging folder inside OUT first, then committed as one set
+  // (files::commit_outputs: OUT/manifest.json, written last, marks the set complete).
+  files::StagingDir staging(out, "mrpp-aggregate");
+  std::vector<std::string> names{"trials.csv", "summary.md", "summary.json"};
+  files::write_file(staging.file("trials.csv"), csv.str(), "trials.csv");
+  files::write_file(staging.file("summary.md"), md, "summary.md");
+  files::write_file(staging.file("summary.json"), js, "summary.json");
   if (opt.plots) {
     say("drawing figures");
+    for (std::string_view f : kFigureFiles) (void)staging.file(f);
     draw_figures(staging.path() / "trials.csv", staging.path());
-    for (std::string_view f : kFigureFiles) files.emplace_back(f);
+    for (std::string_view f : kFigureFiles) names.emplace_back(f);
   }
-  for (const auto& f : files) {
-    fs::rename(staging.path() / f, out / f, ec);
-    if (ec)
-      throw Error(fmt::format("{}: cannot move into place: {}", (out / f).string(), ec.message()));
-    report.written.push_back(out / f);
-  }
-  say(fmt::format("wrote {} files to {}", files.size(), out.string()));
+  files::commit_outputs(staging, out, names);
+  for (const auto& f : names) report.written.push_back(out / f);
+  report.written.push_back(out / files::kManifestName);
+  say(fmt::format("wrote {} files and {} to {}", names.size(), files::kManifestName, out.string()));
   return report;
 }
 

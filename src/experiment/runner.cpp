@@ -1,13 +1,17 @@
 #include "mrpp/experiment/runner.hpp"
 
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/simulator.hpp"
 
@@ -29,6 +33,25 @@ void validate_spec(const ExperimentSpec& spec) {
   for (const std::string& p : spec.planners) (void)planning::planner_info(p);
   if (spec.robots.empty()) throw ConfigError("experiment: no fleet sizes given");
   if (spec.seeds.empty()) throw ConfigError("experiment: no seeds given");
+  // Everything that would only fail once the trials are written is checked now, before any runs.
+  auto first_repeat = [](auto values) -> std::optional<typename decltype(values)::value_type> {
+    std::sort(values.begin(), values.end());
+    const auto it = std::adjacent_find(values.begin(), values.end());
+    if (it == values.end()) return std::nullopt;
+    return *it;
+  };
+  if (const auto r = first_repeat(spec.robots))
+    throw ConfigError(fmt::format("experiment: fleet size {} is given twice", *r));
+  if (const auto s = first_repeat(spec.seeds))
+    throw ConfigError(fmt::format("experiment: seed {} is given twice", *s));
+  if (const auto p = first_repeat(spec.planners))
+    throw ConfigError(fmt::format("experiment: planner {} is given twice", *p));
+  if (spec.map->name().find_first_of("\r\n") != std::string::npos) {
+    throw ConfigError(
+        fmt::format("experiment: the map's name {} holds a line break, which "
+                    "trials.csv cannot hold; rename the map",
+                    text::quoted(spec.map->name())));
+  }
   for (int r : spec.robots) {
     if (r < 1) throw ConfigError(fmt::format("experiment: fleet size {} must be at least 1", r));
     if (static_cast<std::size_t>(r) * 2 > spec.map->node_count())
@@ -139,15 +162,21 @@ std::vector<std::string> trial_commands(const ExperimentSpec& spec,
   return out;
 }
 
-std::vector<std::int64_t> parse_number_list(const std::string& text, const std::string& what) {
+std::vector<std::int64_t> parse_number_list(const std::string& text, const std::string& what,
+                                            std::int64_t min, std::int64_t max) {
   std::vector<std::int64_t> out;
   auto bad = [&] {
-    throw ConfigError(fmt::format("{} '{}': expected numbers like 5-10 or 1,3,5", what, text));
+    throw ConfigError(
+        fmt::format("{} {}: expected numbers like 5-10 or 1,3,5", what, text::quoted(text)));
   };
   auto number = [&](std::string_view s) {
     std::int64_t v = 0;
     auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || p != s.data() + s.size() || s.empty()) bad();
+    if (s.empty() || ec == std::errc::invalid_argument || p != s.data() + s.size()) bad();
+    if (ec == std::errc::result_out_of_range || v < min || v > max) {
+      throw ConfigError(fmt::format("{} {}: {} is out of range (from {} to {})", what,
+                                    text::quoted(text), text::quoted(s), min, max));
+    }
     return v;
   };
   std::string_view rest(text);
@@ -156,13 +185,24 @@ std::vector<std::int64_t> parse_number_list(const std::string& text, const std::
     const std::size_t comma = rest.find(',');
     std::string_view item = rest.substr(0, comma);
     rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    if (comma != std::string_view::npos && rest.empty()) bad();  // "1,2,"
     const std::size_t dash = item.find('-', 1);
     if (dash == std::string_view::npos) {
       out.push_back(number(item));
     } else {
       const std::int64_t a = number(item.substr(0, dash)), b = number(item.substr(dash + 1));
-      if (b < a || b - a > 100000) bad();
-      for (std::int64_t v = a; v <= b; ++v) out.push_back(v);
+      if (b < a) bad();
+      // Unsigned: b - a may not fit in a signed 64-bit number.
+      const auto count = static_cast<std::uint64_t>(b) - static_cast<std::uint64_t>(a) + 1;
+      if (count > kMaxListedNumbers) {
+        throw ConfigError(fmt::format("{} {}: more than {} numbers", what, text::quoted(text),
+                                      kMaxListedNumbers));
+      }
+      for (std::uint64_t k = 0; k < count; ++k) out.push_back(a + static_cast<std::int64_t>(k));
+    }
+    if (out.size() > kMaxListedNumbers) {
+      throw ConfigError(
+          fmt::format("{} {}: more than {} numbers", what, text::quoted(text), kMaxListedNumbers));
     }
   }
   return out;

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <istream>
 #include <limits>
 #include <map>
 #include <ostream>
+#include <sstream>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
+#include "mrpp/io/files.hpp"
 
 namespace mrpp::experiment {
 namespace {
@@ -95,7 +97,7 @@ int parse_int(std::string_view s, std::string_view column) {
   long long v = 0;
   if (!parse_whole(s, v) || v < std::numeric_limits<int>::min() ||
       v > std::numeric_limits<int>::max()) {
-    throw Error(fmt::format("column '{}': '{}' is not an integer", column, s));
+    throw Error(fmt::format("column '{}': {} is not an integer", column, text::quoted(s)));
   }
   return static_cast<int>(v);
 }
@@ -103,7 +105,7 @@ int parse_int(std::string_view s, std::string_view column) {
 std::uint64_t parse_u64(std::string_view s, std::string_view column) {
   std::uint64_t v = 0;
   if (!parse_whole(s, v)) {
-    throw Error(fmt::format("column '{}': '{}' is not an unsigned integer", column, s));
+    throw Error(fmt::format("column '{}': {} is not an unsigned integer", column, text::quoted(s)));
   }
   return v;
 }
@@ -113,7 +115,7 @@ double parse_double(std::string_view s, std::string_view column) {
   // from_chars also takes "nan"/"inf" spellings; only plain "nan" is ours (validate rejects inf).
   if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
   if (!parse_whole(s, v) || std::isnan(v)) {
-    throw Error(fmt::format("column '{}': '{}' is not a number", column, s));
+    throw Error(fmt::format("column '{}': {} is not a number", column, text::quoted(s)));
   }
   return v;
 }
@@ -217,20 +219,12 @@ bool is_trial_json(const nlohmann::json& j) {
 
 // ---- files ---------------------------------------------------------------------------------
 
-std::string read_file_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot open", p.string()));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(fmt::format("{}: read error", p.string()));
-  return text;
-}
-
 nlohmann::json parse_json_file(const std::filesystem::path& p) {
-  const std::string text = read_file_text(p);
+  const std::string text = files::read_file(p, "trial file");
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(fmt::format("{}: not valid JSON: {}", p.string(), e.what()));
+  } catch (const nlohmann::json::exception& e) {  // also numbers out of range (1e400)
+    throw Error(fmt::format("{}: not valid JSON: {}", p.string(), text::one_line(e.what(), 200)));
   }
 }
 
@@ -294,7 +288,7 @@ void write_trials_csv(std::ostream& out, const std::vector<TrialResult>& trials)
   for (const auto& t : trials) {
     for (const std::string* s : {&t.map, &t.planner}) {
       if (s->find_first_of("\r\n") != std::string::npos) {
-        throw Error(fmt::format("trials.csv: name '{}' holds a line break", *s));
+        throw Error(fmt::format("trials.csv: name {} holds a line break", text::quoted(*s)));
       }
     }
     out << csv_field(t.map) << ',' << csv_field(t.planner) << ',' << t.robots << ',' << t.seed
@@ -484,7 +478,8 @@ std::vector<SourcedTrial> collect_trials(const std::vector<std::filesystem::path
     if (!inserted) {
       throw Error(
           fmt::format("duplicate trial (map {}, planner {}, robots {}, seed {}): in {} and in {}",
-                      t.map, t.planner, t.robots, t.seed, it->second, origin));
+                      text::one_line(t.map, 60), text::one_line(t.planner, 60), t.robots, t.seed,
+                      it->second, origin));
     }
     trials.push_back({std::move(t), std::move(origin)});
   };
@@ -493,8 +488,7 @@ std::vector<SourcedTrial> collect_trials(const std::vector<std::filesystem::path
     if (is_skipped(path)) continue;
     const std::string name = path.string();
     if (is_csv) {
-      std::ifstream in(path);
-      if (!in) throw Error(fmt::format("{}: cannot open", name));
+      std::istringstream in(files::read_file(path, "trials file"));
       for (auto& [t, line] : read_csv_rows(in, name)) {
         add(std::move(t), fmt::format("{} line {}", name, line));
       }

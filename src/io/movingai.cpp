@@ -10,6 +10,8 @@
 
 #include "io/text_file.hpp"
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
+#include "mrpp/map/limits.hpp"
 
 namespace mrpp::io {
 
@@ -49,8 +51,8 @@ bool is_blocked(char c) {
   return c == '@' || c == 'O' || c == 'T' || c == 'W';
 }
 
-// Grids this large would not be a MovingAI benchmark; the cap keeps a bad header from asking for
-// absurd allocations.
+// A side this long would not be a MovingAI benchmark (and the cell count is capped too: see
+// map/limits.hpp).
 constexpr int kMaxSide = 100'000;
 
 }  // namespace
@@ -83,7 +85,8 @@ map::Map parse_movingai_map(std::string_view text, const std::string& source_nam
     if (key == "map" && value.empty()) break;
     if (key == "type") {
       if (value != "octile") {
-        throw fail(number, fmt::format("unsupported grid type '{}' (expected 'octile')", value));
+        throw fail(number, fmt::format("unsupported grid type {} (expected 'octile')",
+                                       text::quoted(value)));
       }
       typed = true;
     } else if (key == "height" || key == "width") {
@@ -91,14 +94,14 @@ map::Map parse_movingai_map(std::string_view text, const std::string& source_nam
       const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
       if (value.empty() || ec != std::errc() || ptr != value.data() + value.size() || v <= 0 ||
           v > kMaxSide) {
-        throw fail(number, fmt::format("{} must be a whole number from 1 to {}, got '{}'", key,
-                                       kMaxSide, value));
+        throw fail(number, fmt::format("{} must be a whole number from 1 to {}, got {}", key,
+                                       kMaxSide, text::quoted(value)));
       }
       (key == "height" ? height : width) = v;
     } else {
-      throw fail(number, fmt::format("unexpected header line '{}' (expected 'type octile', "
+      throw fail(number, fmt::format("unexpected header line {} (expected 'type octile', "
                                      "'height H', 'width W', then 'map')",
-                                     line));
+                                     text::quoted(line)));
     }
   }
   const int map_line = lines[i].number;
@@ -107,6 +110,10 @@ map::Map parse_movingai_map(std::string_view text, const std::string& source_nam
   if (!width) throw fail(map_line, "missing 'width' before 'map'");
   const int h = *height;
   const int w = *width;
+  if (static_cast<std::size_t>(h) * static_cast<std::size_t>(w) > map::kMaxGridCells) {
+    throw fail(map_line, fmt::format("a {} x {} grid is too large: at most {} cells (1024 x 1024)",
+                                     w, h, map::kMaxGridCells));
+  }
 
   // Rows. Blank lines after the last row are tolerated; nothing else is.
   std::vector<std::string_view> rows;
@@ -127,8 +134,8 @@ map::Map parse_movingai_map(std::string_view text, const std::string& source_nam
     for (int c = 0; c < w; ++c) {
       const char cell = row[static_cast<std::size_t>(c)];
       if (!is_free(cell) && !is_blocked(cell)) {
-        throw fail(number, fmt::format("row {}, column {}: unknown cell character '{}'",
-                                       rows.size(), c, cell));
+        throw fail(number, fmt::format("row {}, column {}: unknown cell character {}", rows.size(),
+                                       c, text::quoted(std::string_view(&cell, 1))));
       }
     }
     rows.push_back(row);
@@ -139,7 +146,7 @@ map::Map parse_movingai_map(std::string_view text, const std::string& source_nam
   }
 
   map::MapBuilder builder(source_name);
-  builder.set_name(std::filesystem::path(source_name).stem().string());
+  builder.set_name(text::to_valid_utf8(std::filesystem::path(source_name).stem().string()));
   builder.set_default_max_speed(default_max_speed);
   auto name = [](int c, int r) { return fmt::format("{}-{}", c, r); };
   auto free = [&rows](int c, int r) {

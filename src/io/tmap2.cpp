@@ -9,12 +9,10 @@
 #include <cmath>
 #include <ctime>
 #include <deque>
-#include <fstream>
 #include <iterator>
 #include <limits>
 #include <optional>
 #include <ostream>
-#include <random>
 #include <stdexcept>
 #include <system_error>
 #include <unordered_map>
@@ -24,6 +22,10 @@
 #include "io/text_file.hpp"
 #include "io/yaml_tree.hpp"
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
+#include "mrpp/io/files.hpp"
+#include "mrpp/map/limits.hpp"
+#include "mrpp/routing/permissions.hpp"
 
 namespace mrpp::io {
 
@@ -31,6 +33,11 @@ namespace {
 
 using detail::yaml_get;
 using detail::YamlNode;
+
+// Names and values from the file, quoted and cut short for one-line messages.
+std::string q(std::string_view s) {
+  return text::quoted(s);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Reading
@@ -96,8 +103,11 @@ struct PendingNode {
 
 class Tmap2Reader {
  public:
-  Tmap2Reader(const std::string& source, const Tmap2Options& options)
-      : source_(source), options_(options) {}
+  Tmap2Reader(const std::string& source, const Tmap2Options& options, std::size_t text_bytes)
+      : source_(source),
+        options_(options),
+        restriction_budget_(map::kRestrictionBytesPerInputByte * text_bytes +
+                            map::kRestrictionBytesBase) {}
 
   map::Map read(const YamlNode* root) {
     if (root == nullptr || root->is_null()) fail(0, "the file is empty (expected a tmap2 map)");
@@ -118,36 +128,48 @@ class Tmap2Reader {
       const PendingNode& n = nodes.back();
       const auto [it, fresh] = index.emplace(n.name, i);
       if (!fresh) {
-        fail(n.line, fmt::format("duplicate node name '{}' (first defined at line {})", n.name,
+        fail(n.line, fmt::format("duplicate node name {} (first defined at line {})", q(n.name),
                                  nodes[it->second].line));
       }
     }
 
     map::MapBuilder builder(source_);
-    builder.set_name(map_name(root));
+    // A map without a name is named after its file, whose path need not be UTF-8.
+    const std::string name = map_name(root);
+    builder.set_name(name.empty() ? text::to_valid_utf8(source_) : name);
     builder.set_default_max_speed(options_.default_max_speed);
     for (const PendingNode& n : nodes) builder.add_node(std::string(n.name), n.x, n.y, n.tags);
 
     // Checked here rather than left to MapBuilder so that the message can give the line.
     std::unordered_set<std::uint64_t> seen;
+    std::size_t restriction_bytes = 0;
     for (std::size_t from = 0; from < nodes.size(); ++from) {
       PendingNode& n = nodes[from];
       for (PendingEdge& e : n.edges) {
         const auto target = index.find(e.to);
         if (target == index.end()) {
-          fail(e.line, fmt::format("edge '{}' from node '{}' goes to unknown node '{}'", e.id,
-                                   n.name, e.to));
+          fail(e.line, fmt::format("edge {} from node {} goes to unknown node {}", q(e.id),
+                                   q(n.name), q(e.to)));
         }
         const std::size_t to = target->second;
         if (to == from)
-          fail(e.line, fmt::format("edge '{}' of node '{}' is a self-loop", e.id, n.name));
+          fail(e.line, fmt::format("edge {} of node {} is a self-loop", q(e.id), q(n.name)));
         if (!seen.insert((static_cast<std::uint64_t>(from) << 32) | to).second) {
-          fail(e.line,
-               fmt::format("edge '{}': node '{}' has two edges to node '{}'", e.id, n.name, e.to));
+          fail(e.line, fmt::format("edge {}: node {} has two edges to node {}", q(e.id), q(n.name),
+                                   q(e.to)));
         }
         const PendingNode& t = nodes[to];
-        // A node restriction keeps robots off the node, that is off every edge into it.
+        // A node restriction keeps robots off the node, that is off every edge into it. The
+        // joined expression is one level deeper, so it is checked too; and since a node's
+        // expression is copied to each edge into it, their total size is bounded.
         e.spec.restriction = conjoin(e.spec.restriction, t.restriction);
+        check_restriction(e.spec.restriction, e.line, fmt::format("edge {}", q(e.id)));
+        restriction_bytes += e.spec.restriction.size();
+        if (restriction_bytes > restriction_budget_) {
+          fail(e.line, fmt::format("the restrictions of the edges add up to more than {} bytes "
+                                   "(node restrictions are copied to every edge into the node)",
+                                   restriction_budget_));
+        }
         builder.add_edge(std::string(n.name), std::string(e.to), std::move(e.spec));
       }
     }
@@ -179,22 +201,38 @@ class Tmap2Reader {
     if (n == nullptr || n->is_null()) fail(line, what + " is missing");
     if (!n->is_scalar()) fail(line_of(n, line), what + " is not a number (it is a list or map)");
     const std::optional<double> v = to_double(n->scalar);
-    if (!v) fail(line_of(n, line), fmt::format("{} is not a number: '{}'", what, n->scalar));
+    if (!v) fail(line_of(n, line), fmt::format("{} is not a number: {}", what, q(n->scalar)));
     if (std::isnan(*v)) fail(line_of(n, line), what + " is not a number: NaN");
     return *v;
   }
 
   std::string restriction(const YamlNode* n, int line, const std::string& what) const {
     if (n == nullptr || n->is_null()) return "True";
-    if (n->is_scalar()) return normalise_restriction(n->scalar);
+    const YamlNode* expression = n;
     if (n->is_map()) {
       // Older maps: {robot_type: '', task_name: '', transition: ''}. Only robot_type limits which
       // robots may plan over the element; the other keys are runtime matters.
-      const YamlNode* type = yaml_get(n, "robot_type");
-      if (type == nullptr || type->is_null()) return "True";
-      if (type->is_scalar()) return normalise_restriction(type->scalar);
+      expression = yaml_get(n, "robot_type");
+      if (expression == nullptr || expression->is_null()) return "True";
     }
-    fail(line_of(n, line), what + ": restriction is not an expression string");
+    if (!expression->is_scalar()) {
+      fail(line_of(n, line), what + ": restriction is not an expression string");
+    }
+    std::string r = normalise_restriction(expression->scalar);
+    check_restriction(r, line_of(expression, line), what);
+    return r;
+  }
+
+  // Every expression is parsed here, at load, so that a map that loads also plans; an expression
+  // met before is not parsed again (maps repeat a handful of them thousands of times).
+  void check_restriction(const std::string& r, int line, const std::string& what) const {
+    if (r == "True" || checked_restrictions_.contains(r)) return;
+    try {
+      routing::check_restriction(r);
+    } catch (const ConfigError& e) {
+      fail(line, fmt::format("{}: {}", what, e.what()));
+    }
+    checked_restrictions_.insert(r);
   }
 
   PendingNode read_node(const YamlNode* item, std::size_t i) const {
@@ -214,7 +252,7 @@ class Tmap2Reader {
       fail(out.line, fmt::format("nodes entry #{} has no node name", i + 1));
     }
     out.name = name->scalar;
-    const std::string what = fmt::format("node '{}'", out.name);
+    const std::string what = fmt::format("node {}", q(out.name));
 
     const YamlNode* position = yaml_get(yaml_get(node, "pose"), "position");
     if (position == nullptr || position->is_null()) fail(out.line, what + " has no pose.position");
@@ -225,6 +263,11 @@ class Tmap2Reader {
     out.y = number(yaml_get(position, "y"), position->line, what + ": pose.position.y");
     if (!std::isfinite(out.x) || !std::isfinite(out.y)) {
       fail(position->line, what + ": pose.position is not finite");
+    }
+    if (std::abs(out.x) > map::kMaxCoordinate || std::abs(out.y) > map::kMaxCoordinate) {
+      fail(position->line, fmt::format("{}: pose.position ({}, {}) is out of range: coordinates "
+                                       "must be within +-{} m",
+                                       what, out.x, out.y, map::kMaxCoordinate));
     }
 
     if (const YamlNode* tags = yaml_get(yaml_get(item, "meta"), "tag")) {
@@ -264,16 +307,16 @@ class Tmap2Reader {
     PendingEdge out;
     out.line = line_of(e, from.line);
     if (!e->is_map()) {
-      fail(out.line, fmt::format("node '{}': edge #{} is not a mapping", from.name, k + 1));
+      fail(out.line, fmt::format("node {}: edge #{} is not a mapping", q(from.name), k + 1));
     }
     const YamlNode* id = yaml_get(e, "edge_id");
     const YamlNode* to = yaml_get(e, "node");
     if (to == nullptr || !to->is_scalar() || trim(to->scalar).empty()) {
       if (id != nullptr && id->is_scalar()) {
         fail(out.line,
-             fmt::format("edge '{}' of node '{}' has no target 'node'", id->scalar, from.name));
+             fmt::format("edge {} of node {} has no target 'node'", q(id->scalar), q(from.name)));
       }
-      fail(out.line, fmt::format("node '{}': edge #{} has no target 'node'", from.name, k + 1));
+      fail(out.line, fmt::format("node {}: edge #{} has no target 'node'", q(from.name), k + 1));
     }
     out.to = to->scalar;
     if (id != nullptr && id->is_scalar() && !id->scalar.empty()) {
@@ -281,7 +324,7 @@ class Tmap2Reader {
     } else {
       out.id = synthesized_ids_.emplace_back(fmt::format("{}_{}", from.name, out.to));
     }
-    const std::string what = fmt::format("edge '{}'", out.id);
+    const std::string what = fmt::format("edge {}", q(out.id));
 
     if (const YamlNode* action = yaml_get(e, "action"); action != nullptr && !action->is_null()) {
       if (!action->is_scalar()) fail(line_of(action, out.line), what + ": 'action' is not a name");
@@ -304,8 +347,8 @@ class Tmap2Reader {
       const double v = number(speed, out.line, speed_what);
       if (!(v > 0.0) || !std::isfinite(v)) {
         fail(line_of(speed, out.line),
-             fmt::format("{} must be a positive, finite speed in m/s, got '{}'", speed_what,
-                         speed->scalar));
+             fmt::format("{} must be a positive, finite speed in m/s, got {}", speed_what,
+                         q(speed->scalar)));
       }
       out.spec.max_speed = v;
     }
@@ -319,7 +362,7 @@ class Tmap2Reader {
       const double w = number(width, out.line, width_what);
       if (!(w > 0.0)) {
         fail(line_of(width, out.line),
-             fmt::format("{} must be positive (metres), got '{}'", width_what, width->scalar));
+             fmt::format("{} must be positive (metres), got {}", width_what, q(width->scalar)));
       }
       out.spec.envelope_width = w;
     }
@@ -329,8 +372,8 @@ class Tmap2Reader {
       if (!(l > 0.0) || !std::isfinite(l)) {
         fail(line_of(length, out.line),
              fmt::format("{}: properties.length must be a positive, finite length in metres, got "
-                         "'{}'",
-                         what, length->scalar));
+                         "{}",
+                         what, q(length->scalar)));
       }
       out.spec.length = l;
     }
@@ -356,8 +399,10 @@ class Tmap2Reader {
 
   const std::string& source_;
   const Tmap2Options& options_;
+  std::size_t restriction_budget_;
   // Backing store for edge ids made up for edges without one (a deque: stable addresses).
   mutable std::deque<std::string> synthesized_ids_;
+  mutable std::unordered_set<std::string> checked_restrictions_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -514,11 +559,16 @@ map::Map parse_tmap2(std::string_view yaml_text, const std::string& source_name,
         fmt::format("default max speed must be a positive, finite speed in m/s, got {}",
                     options.default_max_speed));
   }
+  detail::check_text(yaml_text, source_name);
   std::unique_ptr<detail::YamlDoc> doc;
-  if (options.fast_reader) doc = detail::parse_yaml_fast(yaml_text);
+  try {
+    if (options.fast_reader) doc = detail::parse_yaml_fast(yaml_text);
+  } catch (const std::length_error& e) {
+    throw MapError(source_name, e.what());
+  }
   if (!doc) {
     try {
-      doc = detail::parse_yaml_cpp(yaml_text);
+      doc = detail::parse_yaml_cpp(yaml_text, map::kYamlNodesBase + yaml_text.size());
     } catch (const YAML::DeepRecursion& e) {
       // Its own message ("bad file") would mislead.
       throw MapError(source_name,
@@ -533,7 +583,7 @@ map::Map parse_tmap2(std::string_view yaml_text, const std::string& source_name,
       throw MapError(source_name, e.what());
     }
   }
-  return Tmap2Reader(source_name, options).read(doc->root());
+  return Tmap2Reader(source_name, options, yaml_text.size()).read(doc->root());
 }
 
 map::Map read_tmap2(const std::filesystem::path& file, const Tmap2Options& options) {
@@ -549,29 +599,11 @@ void write_tmap2(const map::Map& m, std::ostream& out) {
 }
 
 void write_tmap2(const map::Map& m, const std::filesystem::path& file) {
-  const std::string source = file.string();
   const std::string text = tmap2_text(m);
-  std::filesystem::path tmp = file;
-  tmp += fmt::format(".tmp-{:08x}", std::random_device{}());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw MapError(source, fmt::format("cannot write map file: cannot create {}", tmp.string()));
-    }
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw MapError(source, "cannot write map file: write error (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw MapError(source, "cannot write map file: " + ec.message());
+  try {
+    files::write_file(file, text, "map file");
+  } catch (const files::FileError& e) {
+    throw MapError(file.string(), e.reason());
   }
 }
 

@@ -5,6 +5,9 @@
 #include <cstddef>
 #include <stdexcept>
 #include <unordered_map>
+#include <unordered_set>
+
+#include "mrpp/map/limits.hpp"
 
 namespace mrpp::io::detail {
 
@@ -51,9 +54,48 @@ void append_utf8(std::string& out, std::uint32_t cp) {
   }
 }
 
+/// Applies YAML merge keys to map `n` once it is complete: `<<: *base` (or a list of bases) adds
+/// each key of the bases that `n` lacks, the first base that has it winning. The bases are
+/// complete already, with their own merges applied, so each merge is worked out once however
+/// often its result is merged again (no doubling per level), and `budget` bounds the entries a
+/// document's merges may look at in all.
+void apply_merge(YamlNode* n, std::size_t& budget) {
+  const YamlNode* merge = nullptr;
+  for (const auto& [k, v] : n->entries) {
+    if (k == "<<") {
+      merge = v;
+      break;
+    }
+  }
+  if (merge == nullptr) return;
+  std::vector<const YamlNode*> bases;
+  if (merge->is_map()) {
+    bases.push_back(merge);
+  } else if (merge->is_sequence()) {
+    bases = merge->items;
+  }
+  std::unordered_set<std::string_view> have;
+  for (const auto& entry : n->entries) have.insert(entry.first);
+  for (const YamlNode* base : bases) {
+    if (!base->is_map()) continue;
+    for (const auto& [k, v] : base->entries) {
+      if (budget == 0) throw std::length_error("YAML merge keys (<<) expand to too many entries");
+      --budget;
+      if (have.insert(k).second) n->entries.emplace_back(k, v);
+    }
+  }
+}
+
+std::size_t merge_budget(std::size_t text_bytes) {
+  return map::kMergeEntriesBase + map::kMergeEntriesPerByte * text_bytes;
+}
+
 class FastParser {
  public:
-  FastParser(std::string_view text, YamlDoc& doc) : doc_(doc) { split_lines(text); }
+  FastParser(std::string_view text, YamlDoc& doc)
+      : doc_(doc), merge_budget_(merge_budget(text.size())) {
+    split_lines(text);
+  }
 
   const YamlNode* run() {
     if (lines_.empty()) return doc_.make(Kind::kNull, 1);
@@ -89,13 +131,15 @@ class FastParser {
       std::size_t last = line.find_last_not_of(' ');
       std::string_view content = line.substr(first, last - first + 1);
       if (content[0] == '#') continue;
+      // Directives ("%YAML 1.1", but also a bare "%") are left to yaml-cpp.
+      if (first == 0 && content[0] == '%') throw Unsupported{};
       if (first == 0 && (content == "---" || content.starts_with("--- ") || content == "..." ||
-                         content.starts_with("... ") || content[0] == '%')) {
-        // A leading "---" is harmless; anything else (directives, a second document) is not ours.
+                         content.starts_with("... "))) {
+        // A leading "---" is harmless; anything else (a second document) is not ours.
         std::string_view rest = content.substr(3);
         bool bare = rest.find_first_not_of(' ') == std::string_view::npos ||
                     rest[rest.find_first_not_of(' ')] == '#';
-        if (content[0] == '%' || !bare) throw Unsupported{};
+        if (!bare) throw Unsupported{};
         if (content[0] == '-' && lines_.empty() && !ended) continue;
         if (content[0] == '.') {
           ended = true;
@@ -387,6 +431,7 @@ class FastParser {
       }
       if (i >= s.size()) throw Unsupported{};
       ++i;
+      apply_merge(n, merge_budget_);
       return n;
     }
     return parse_flow_scalar(s, i, line, false);
@@ -571,10 +616,12 @@ class FastParser {
       }
       map->entries.emplace_back(key, value);
     }
+    apply_merge(map, merge_budget_);
     return map;
   }
 
   YamlDoc& doc_;
+  std::size_t merge_budget_;
   std::vector<Line> lines_;
   std::size_t pos_ = 0;
   int depth_ = 0;
@@ -586,7 +633,8 @@ class FastParser {
   std::uint64_t anchor_order_ = 0;
 };
 
-YamlNode* convert(const YAML::Node& n, YamlDoc& doc, int depth, std::size_t& budget) {
+YamlNode* convert(const YAML::Node& n, YamlDoc& doc, int depth, std::size_t& budget,
+                  std::size_t& merges) {
   if (depth > kMaxDepth)
     throw std::length_error("YAML nesting is too deep (or an alias refers to itself)");
   if (budget == 0) throw std::length_error("YAML aliases expand to too many nodes");
@@ -602,7 +650,9 @@ YamlNode* convert(const YAML::Node& n, YamlDoc& doc, int depth, std::size_t& bud
     case YAML::NodeType::Sequence: {
       YamlNode* out = doc.make(Kind::kSequence, line);
       out->items.reserve(n.size());
-      for (const YAML::Node& item : n) out->items.push_back(convert(item, doc, depth + 1, budget));
+      for (const YAML::Node& item : n) {
+        out->items.push_back(convert(item, doc, depth + 1, budget, merges));
+      }
       return out;
     }
     case YAML::NodeType::Map: {
@@ -610,36 +660,19 @@ YamlNode* convert(const YAML::Node& n, YamlDoc& doc, int depth, std::size_t& bud
       for (const auto& kv : n) {
         // Complex (non-scalar) keys cannot name anything a map file uses; keep them unnamed.
         std::string_view key = kv.first.IsScalar() ? doc.keep(kv.first.Scalar()) : "";
-        YamlNode* value = convert(kv.second, doc, depth + 1, budget);
+        YamlNode* value = convert(kv.second, doc, depth + 1, budget, merges);
         // yaml-cpp marks an empty value where the next token starts; the key's line is the one
         // to name (and the one the fast reader gives).
         const int key_line = kv.first.Mark().line;
         if (value->is_null() && key_line >= 0) value->line = key_line + 1;
         out->entries.emplace_back(key, value);
       }
+      apply_merge(out, merges);
       return out;
     }
     default:
       return doc.make(Kind::kNull, line);
   }
-}
-
-const YamlNode* get_impl(const YamlNode* n, std::string_view key, int depth) {
-  if (n == nullptr || !n->is_map() || depth > kMaxDepth) return nullptr;
-  const YamlNode* merge = nullptr;
-  for (const auto& [k, v] : n->entries) {
-    if (k == key) return v;
-    if (k == "<<" && merge == nullptr) merge = v;
-  }
-  if (merge == nullptr) return nullptr;
-  // Merged maps give defaults; with a list of them the first that has the key wins.
-  if (merge->is_map()) return get_impl(merge, key, depth + 1);
-  if (merge->is_sequence()) {
-    for (const YamlNode* m : merge->items) {
-      if (const YamlNode* v = get_impl(m, key, depth + 1)) return v;
-    }
-  }
-  return nullptr;
 }
 
 }  // namespace
@@ -659,12 +692,17 @@ std::unique_ptr<YamlDoc> parse_yaml_cpp(std::string_view text, std::size_t max_n
   auto doc = std::make_unique<YamlDoc>();
   YAML::Node root = YAML::Load(std::string(text));
   std::size_t budget = max_nodes;
-  doc->set_root(convert(root, *doc, 0, budget));
+  std::size_t merges = merge_budget(text.size());
+  doc->set_root(convert(root, *doc, 0, budget, merges));
   return doc;
 }
 
 const YamlNode* yaml_get(const YamlNode* n, std::string_view key) {
-  return get_impl(n, key, 0);
+  if (n == nullptr || !n->is_map()) return nullptr;
+  for (const auto& [k, v] : n->entries) {
+    if (k == key) return v;
+  }
+  return nullptr;
 }
 
 }  // namespace mrpp::io::detail

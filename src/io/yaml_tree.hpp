@@ -48,7 +48,8 @@ class YamlDoc {
 };
 
 /// Fast reader for block-style YAML (see above). Returns nullptr when the text is outside the
-/// supported subset or is malformed; never throws for bad text.
+/// supported subset or is malformed. Throws std::length_error when merge keys expand past their
+/// budget (map/limits.hpp); never throws otherwise.
 std::unique_ptr<YamlDoc> parse_yaml_fast(std::string_view text);
 
 /// Reads any YAML with yaml-cpp. Throws YAML::Exception (with its mark) on malformed text, and
@@ -56,8 +57,9 @@ std::unique_ptr<YamlDoc> parse_yaml_fast(std::string_view text);
 /// a "billion laughs" file can take (the Clock House map makes about 61 000).
 std::unique_ptr<YamlDoc> parse_yaml_cpp(std::string_view text, std::size_t max_nodes = 5'000'000);
 
-/// The value of `key` in map `n`, honouring YAML merge keys (`<<: *anchor`); nullptr if `n` is
-/// not a map or has no such key.
+/// The value of `key` in map `n` (the first entry with that key); nullptr if `n` is not a map or
+/// has no such key. Merge keys (`<<: *anchor`) have been applied by both readers: a mapping holds
+/// the entries its bases give it.
 const YamlNode* yaml_get(const YamlNode* n, std::string_view key);
 
 }  // namespace mrpp::io::detail

@@ -1,8 +1,13 @@
 #include "map/geometry.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <cstdint>
+#include <limits>
+
+#include "mrpp/map/limits.hpp"
 
 namespace mrpp::map::detail {
 
@@ -41,41 +46,105 @@ bool segments_cross(double p1x, double p1y, double p2x, double p2y, double q1x, 
 std::vector<std::pair<EdgeId, EdgeId>> find_crossing_segments(const Map& m,
                                                               const std::vector<EdgeId>& edges) {
   std::vector<std::pair<EdgeId, EdgeId>> out;
-  if (edges.empty()) return out;
-  // Cell size: the mean segment length keeps each segment in a handful of cells.
-  double mean = 0.0;
-  for (EdgeId e : edges) mean += m.edge(e).length;
-  const double cell = std::max(mean / static_cast<double>(edges.size()), 1e-6);
-  auto key = [](long long cx, long long cy) {
-    return static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ULL ^ static_cast<std::uint64_t>(cy);
+  const std::size_t n = edges.size();
+  if (n < 2) return out;
+  // Everything below is sized by the segments as drawn (their end points), never by the lengths
+  // a file claims for its edges, and is bounded by the number of segments.
+  struct Box {
+    double x0, y0, x1, y1;
+    std::uint64_t ix0 = 0, iy0 = 0, ix1 = 0, iy1 = 0;  // cells covered
   };
-  std::unordered_map<std::uint64_t, std::vector<EdgeId>> grid;
-  for (EdgeId e : edges) {
-    const Node &a = m.node(m.edge(e).from), &b = m.node(m.edge(e).to);
-    const long long x0 = static_cast<long long>(std::floor(std::min(a.x, b.x) / cell));
-    const long long x1 = static_cast<long long>(std::floor(std::max(a.x, b.x) / cell));
-    const long long y0 = static_cast<long long>(std::floor(std::min(a.y, b.y) / cell));
-    const long long y1 = static_cast<long long>(std::floor(std::max(a.y, b.y) / cell));
-    for (long long cx = x0; cx <= x1; ++cx) {
-      for (long long cy = y0; cy <= y1; ++cy) grid[key(cx, cy)].push_back(e);
+  std::vector<Box> boxes(n);
+  double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
+  double max_x = -min_x, max_y = -min_x;
+  std::vector<double> extents(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Edge& e = m.edge(edges[i]);
+    const Node &a = m.node(e.from), &b = m.node(e.to);
+    boxes[i] = {std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y)};
+    min_x = std::min(min_x, boxes[i].x0);
+    min_y = std::min(min_y, boxes[i].y0);
+    max_x = std::max(max_x, boxes[i].x1);
+    max_y = std::max(max_y, boxes[i].y1);
+    extents[i] = std::max(boxes[i].x1 - boxes[i].x0, boxes[i].y1 - boxes[i].y0);
+  }
+  // Cell size: the median segment extent keeps a typical segment in a few cells; at least
+  // span / 2^20, so cell indices stay small integers; doubled until all segments together cover
+  // at most kCellsPerSegment cells each on average (reached at the latest when one cell spans
+  // the map: then a segment covers at most 4).
+  const double span = std::max(max_x - min_x, max_y - min_y);
+  std::nth_element(extents.begin(), extents.begin() + static_cast<std::ptrdiff_t>(n / 2),
+                   extents.end());
+  double cell = std::max(extents[n / 2], span / double(1 << 20));
+  if (!(cell > 0.0)) cell = 1.0;  // every segment is one point
+  constexpr std::uint64_t kCellsPerSegment = 8;
+  const std::uint64_t cell_budget = kCellsPerSegment * n;
+  auto index = [&](double v, double origin) {
+    return static_cast<std::uint64_t>(std::floor((v - origin) / cell));
+  };
+  for (;;) {
+    std::uint64_t covered = 0;
+    for (Box& b : boxes) {
+      b.ix0 = index(b.x0, min_x);
+      b.ix1 = index(b.x1, min_x);
+      b.iy0 = index(b.y0, min_y);
+      b.iy1 = index(b.y1, min_y);
+      covered += (b.ix1 - b.ix0 + 1) * (b.iy1 - b.iy0 + 1);
+      if (covered > cell_budget) break;
+    }
+    if (covered <= cell_budget) break;
+    cell *= 2.0;
+  }
+  // (cell, segment) entries sorted by cell: each run of equal cells is one bucket.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> entries;
+  entries.reserve(cell_budget);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Box& b = boxes[i];
+    for (std::uint64_t cx = b.ix0; cx <= b.ix1; ++cx) {
+      for (std::uint64_t cy = b.iy0; cy <= b.iy1; ++cy) entries.emplace_back((cx << 21) | cy, i);
     }
   }
-  for (auto& [k, bucket] : grid) {
-    for (std::size_t i = 0; i < bucket.size(); ++i) {
-      for (std::size_t j = i + 1; j < bucket.size(); ++j) {
-        const Edge &p = m.edge(bucket[i]), &q = m.edge(bucket[j]);
+  std::sort(entries.begin(), entries.end());
+
+  const std::size_t test_budget = kCrossingTestsBase + kCrossingTestsPerSegment * n;
+  const std::size_t pair_budget = kCrossingPairsBase + kCrossingPairsPerSegment * n;
+  std::size_t tests = 0;
+  for (std::size_t begin = 0; begin < entries.size();) {
+    std::size_t end = begin;
+    while (end < entries.size() && entries[end].first == entries[begin].first) ++end;
+    const std::uint64_t cx = entries[begin].first >> 21,
+                        cy = entries[begin].first & ((1u << 21) - 1);
+    for (std::size_t i = begin; i < end; ++i) {
+      for (std::size_t j = i + 1; j < end; ++j) {
+        if (++tests > test_budget) {
+          throw CrossingLimitError(fmt::format(
+              "too many edges lie across one another to check them for crossings (more than {} "
+              "pairs of segments share a grid cell); is this several maps stacked on one another?",
+              test_budget));
+        }
+        const Box &bi = boxes[entries[i].second], &bj = boxes[entries[j].second];
+        // Test each pair once: in the first cell (lowest x, then y index) both boxes cover.
+        if (cx != std::max(bi.ix0, bj.ix0) || cy != std::max(bi.iy0, bj.iy0)) continue;
+        const EdgeId a = edges[entries[i].second], b = edges[entries[j].second];
+        const Edge &p = m.edge(a), &q = m.edge(b);
         // Segments that share a node meet only at that node (or overlap along a straight chain,
         // which the graph already orders): not a crossing.
         if (p.from == q.from || p.from == q.to || p.to == q.from || p.to == q.to) continue;
         const Node &p1 = m.node(p.from), &p2 = m.node(p.to), &q1 = m.node(q.from),
                    &q2 = m.node(q.to);
-        if (segments_cross(p1.x, p1.y, p2.x, p2.y, q1.x, q1.y, q2.x, q2.y))
-          out.emplace_back(std::min(bucket[i], bucket[j]), std::max(bucket[i], bucket[j]));
+        if (!segments_cross(p1.x, p1.y, p2.x, p2.y, q1.x, q1.y, q2.x, q2.y)) continue;
+        out.emplace_back(std::min(a, b), std::max(a, b));
+        if (out.size() > pair_budget) {
+          throw CrossingLimitError(fmt::format(
+              "more than {} pairs of edges cross ({} per edge on average at most); is this "
+              "several maps stacked on one another?",
+              pair_budget, kCrossingPairsPerSegment));
+        }
       }
     }
+    begin = end;
   }
   std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 

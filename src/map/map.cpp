@@ -8,6 +8,8 @@
 
 #include "map/geometry.hpp"
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
+#include "mrpp/map/limits.hpp"
 
 namespace mrpp::map {
 
@@ -19,7 +21,8 @@ std::optional<NodeId> Map::find_node(std::string_view name) const {
 
 NodeId Map::node_id(std::string_view name) const {
   if (auto id = find_node(name)) return *id;
-  throw UnknownNameError(fmt::format("map '{}': no node named '{}'", name_, name));
+  throw UnknownNameError(
+      fmt::format("map {}: no node named {}", text::quoted(name_), text::quoted(name)));
 }
 
 std::optional<EdgeId> Map::find_edge(NodeId from, NodeId to) const {
@@ -290,17 +293,24 @@ Map MapBuilder::build() && {
     const Node& nd = nodes_[i];
     if (nd.name.empty()) fail(fmt::format("node #{} has no name", i + 1));
     if (!std::isfinite(nd.x) || !std::isfinite(nd.y))
-      fail(fmt::format("node '{}' has a non-finite pose ({}, {})", nd.name, nd.x, nd.y));
-    if (!ids.emplace(nd.name, i).second) fail(fmt::format("duplicate node name '{}'", nd.name));
+      fail(
+          fmt::format("node {} has a non-finite pose ({}, {})", text::quoted(nd.name), nd.x, nd.y));
+    if (std::abs(nd.x) > kMaxCoordinate || std::abs(nd.y) > kMaxCoordinate)
+      fail(fmt::format("node {}: pose ({}, {}) is out of range: coordinates must be within +-{} m",
+                       text::quoted(nd.name), nd.x, nd.y, kMaxCoordinate));
+    if (!ids.emplace(nd.name, i).second)
+      fail(fmt::format("duplicate node name {}", text::quoted(nd.name)));
   }
   std::unordered_set<std::uint64_t> seen_edges;
   m.edges_.reserve(edges_.size());
   for (const PendingEdge& pe : edges_) {
-    const std::string label = fmt::format("edge {} -> {}", pe.from, pe.to);
+    const std::string label =
+        fmt::format("edge {} -> {}", text::one_line(pe.from, 60), text::one_line(pe.to, 60));
     auto f = ids.find(pe.from);
-    if (f == ids.end()) fail(fmt::format("{}: unknown source node '{}'", label, pe.from));
+    if (f == ids.end())
+      fail(fmt::format("{}: unknown source node {}", label, text::quoted(pe.from)));
     auto t = ids.find(pe.to);
-    if (t == ids.end()) fail(fmt::format("{}: unknown target node '{}'", label, pe.to));
+    if (t == ids.end()) fail(fmt::format("{}: unknown target node {}", label, text::quoted(pe.to)));
     if (f->second == t->second) fail(fmt::format("{}: an edge from a node to itself", label));
     const std::uint64_t key = (std::uint64_t{f->second} << 32) | t->second;
     if (!seen_edges.insert(key).second) fail(fmt::format("{}: duplicate edge", label));
@@ -324,7 +334,11 @@ Map MapBuilder::build() && {
     m.edges_.push_back(std::move(e));
   }
   m.nodes_ = std::move(nodes_);
-  m.derive();
+  try {
+    m.derive();
+  } catch (const detail::CrossingLimitError& e) {
+    fail(e.what());
+  }
   return m;
 }
 

@@ -6,16 +6,19 @@
 #include <unordered_map>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
+#include "mrpp/map/limits.hpp"
 
 namespace mrpp::routing {
 
 namespace {
 
 // Recursive-descent evaluator: expr := term (or term)*; term := factor (and factor)*;
-// factor := not factor | ( expr ) | identifier.
+// factor := not factor | ( expr ) | identifier. Without a robot it only checks the syntax.
+// Nesting is limited (map/limits.hpp), so no expression can exhaust the stack.
 class RestrictionParser {
  public:
-  RestrictionParser(std::string_view text, const RobotProfile& robot)
+  RestrictionParser(std::string_view text, const RobotProfile* robot)
       : text_(text), robot_(robot) {}
 
   bool parse() {
@@ -26,10 +29,20 @@ class RestrictionParser {
   }
 
  private:
-  [[noreturn]] void fail(const char* what) {
-    throw ConfigError(
-        fmt::format("restriction expression '{}': {} at character {}", text_, what, pos_ + 1));
+  [[noreturn]] void fail(std::string_view what) {
+    throw ConfigError(fmt::format("restriction expression {}: {} at character {}",
+                                  text::quoted(text_), what, pos_ + 1));
   }
+  struct Nesting {
+    explicit Nesting(RestrictionParser& p) : parser(p) {
+      if (++parser.depth_ > map::kMaxRestrictionDepth) {
+        parser.fail(
+            fmt::format("nested too deeply (more than {} levels)", map::kMaxRestrictionDepth));
+      }
+    }
+    ~Nesting() { --parser.depth_; }
+    RestrictionParser& parser;
+  };
   void skip_space() {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
   }
@@ -63,6 +76,7 @@ class RestrictionParser {
     return v;
   }
   bool factor() {
+    const Nesting nesting(*this);
     if (accept("not", "!")) return !factor();
     skip_space();
     if (pos_ < text_.size() && text_[pos_] == '(') {
@@ -77,21 +91,28 @@ class RestrictionParser {
     if (w.empty()) fail("expected a name");
     if (w == "True" || w == "true") return true;
     if (w == "False" || w == "false") return false;
-    if (w == robot_.type) return true;
-    return std::find(robot_.attributes.begin(), robot_.attributes.end(), w) !=
-           robot_.attributes.end();
+    if (robot_ == nullptr) return true;
+    if (w == robot_->type) return true;
+    return std::find(robot_->attributes.begin(), robot_->attributes.end(), w) !=
+           robot_->attributes.end();
   }
 
   std::string_view text_;
-  const RobotProfile& robot_;
+  const RobotProfile* robot_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace
 
 bool evaluate_restriction(std::string_view expression, const RobotProfile& robot) {
   if (expression.empty() || expression == "True") return true;
-  return RestrictionParser(expression, robot).parse();
+  return RestrictionParser(expression, &robot).parse();
+}
+
+void check_restriction(std::string_view expression) {
+  if (expression.empty() || expression == "True") return;
+  RestrictionParser(expression, nullptr).parse();
 }
 
 EdgePermissions EdgePermissions::all(const map::Map& m) {

@@ -3,11 +3,11 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
+#include "mrpp/io/files.hpp"
 
 namespace mrpp::sim {
 
@@ -27,6 +27,11 @@ std::vector<RobotSpec> uniform_fleet(int n, double speed, double width, const st
 
 std::vector<RobotSpec> parse_fleet(const std::string& text, const std::string& source) {
   auto fail = [&](const std::string& what) { throw ConfigError(source + ": " + what); };
+  // The names go into traces, which must be UTF-8, and into one-line messages.
+  if (const auto fault = text::find_text_fault(text)) {
+    fail(fmt::format("line {}, column {}: {} (a fleet file must be UTF-8 text)", fault->line,
+                     fault->column, fault->what));
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -52,14 +57,16 @@ std::vector<RobotSpec> parse_fleet(const std::string& text, const std::string& s
         r.profile.attributes = item["attributes"].as<std::vector<std::string>>();
       if (item["start"]) r.start = item["start"].as<std::string>();
     } catch (const YAML::Exception& e) {
-      fail(fmt::format("robot #{} ('{}'): line {}: {}", index, r.name, e.mark.line + 1, e.msg));
+      fail(fmt::format("robot #{} ({}): line {}: {}", index, text::quoted(r.name), e.mark.line + 1,
+                       e.msg));
     }
     if (r.name.empty()) fail(fmt::format("robot #{} has an empty name", index));
-    if (!names.insert(r.name).second) fail(fmt::format("duplicate robot name '{}'", r.name));
+    const std::string who = text::quoted(r.name);
+    if (!names.insert(r.name).second) fail(fmt::format("duplicate robot name {}", who));
     if (!std::isfinite(r.profile.speed) || r.profile.speed <= 0.0)
-      fail(fmt::format("robot '{}': speed must be positive, got {}", r.name, r.profile.speed));
+      fail(fmt::format("robot {}: speed must be positive, got {}", who, r.profile.speed));
     if (!std::isfinite(r.profile.width) || r.profile.width < 0.0)
-      fail(fmt::format("robot '{}': width must be non-negative, got {}", r.name, r.profile.width));
+      fail(fmt::format("robot {}: width must be non-negative, got {}", who, r.profile.width));
     fleet.push_back(std::move(r));
   }
   if (fleet.empty()) fail("the fleet has no robots");
@@ -67,11 +74,7 @@ std::vector<RobotSpec> parse_fleet(const std::string& text, const std::string& s
 }
 
 std::vector<RobotSpec> read_fleet_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError(file.string() + ": cannot open fleet file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_fleet(ss.str(), file.string());
+  return parse_fleet(files::read_file(file, "fleet file"), file.string());
 }
 
 }  // namespace mrpp::sim

@@ -3,12 +3,9 @@
 
 #include "mrpp/viewer/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <random>
-#include <sstream>
-#include <system_error>
 #include <unordered_set>
 #include <vector>
 
@@ -16,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/text.hpp"
+#include "mrpp/io/files.hpp"
 
 namespace mrpp::viewer {
 
@@ -31,15 +30,9 @@ using nlohmann::json;
 constexpr std::string_view kTitleMarker = "@@MRPP_TITLE@@";
 constexpr std::string_view kTraceMarker = "@@MRPP_TRACE@@";
 
-/// `s` shortened and with control characters replaced, fit for a one-line message.
-std::string printable(std::string_view s, std::size_t max = 60) {
-  std::string out;
-  for (char c : s.substr(0, max)) out += static_cast<unsigned char>(c) < 0x20 ? '?' : c;
-  if (s.size() > max) out += "...";
-  return out;
-}
-
 /// Checks one trace line by line; every failure is a one-line mrpp::Error naming the line.
+/// Every field the page reads is checked for its type here (the page, in turn, never turns data
+/// into markup); a field the page starts to show must be checked here too.
 class TraceChecker {
  public:
   explicit TraceChecker(std::string source) : source_(std::move(source)) {}
@@ -56,7 +49,12 @@ class TraceChecker {
         if (auto colon = why.find(": ", pos); colon != std::string::npos)
           why = why.substr(colon + 2);
       }
-      fail(fmt::format("invalid JSON at column {}: {}", e.byte, printable(why, 120)));
+      fail(fmt::format("invalid JSON at column {}: {}", e.byte, text::one_line(why, 120)));
+    } catch (const json::exception& e) {
+      // A number too large for a double (1e400) is out_of_range, not a parse error.
+      std::string why = e.what();
+      if (auto pos = why.find("] "); pos != std::string::npos) why = why.substr(pos + 2);
+      fail(fmt::format("invalid JSON: {}", text::one_line(why, 120)));
     }
     if (!j.is_object()) fail("expected a JSON object");
     if (line_no == 1) {
@@ -91,15 +89,41 @@ class TraceChecker {
   void optional_number(const json& j, const char* key, const std::string& where) const {
     if (j.contains(key)) number_field(j, key, where);
   }
+  void optional_string(const json& j, const char* key, const std::string& where) const {
+    if (j.contains(key)) string_field(j, key, where);
+  }
+  void node_name(const json& name, const std::string& where) const {
+    if (!name.is_string())
+      fail(fmt::format("{}: expected a node name, got {}", where, dumped(name)));
+    if (!nodes_.contains(name.get_ref<const std::string&>())) {
+      fail(fmt::format("{}: unknown node {}", where,
+                       text::quoted(name.get_ref<const std::string&>())));
+    }
+  }
+  void robot_name(const json& name, const std::string& where) const {
+    if (!name.is_string() || !robots_.contains(name.get_ref<const std::string&>())) {
+      fail(fmt::format("{}: unknown robot {}", where, dumped(name)));
+    }
+  }
   void known_node(const json& j, const char* key, const std::string& where) const {
     const std::string& name = string_field(j, key, where);
-    if (!nodes_.contains(name)) fail(fmt::format("{}: unknown node '{}'", where, printable(name)));
+    if (!nodes_.contains(name)) fail(fmt::format("{}: unknown node {}", where, text::quoted(name)));
   }
   void known_robot(const json& j, const std::string& where) const {
     const std::string& name = string_field(j, "robot", where);
     if (!robots_.contains(name))
-      fail(fmt::format("{}: unknown robot '{}'", where, printable(name)));
+      fail(fmt::format("{}: unknown robot {}", where, text::quoted(name)));
   }
+  void node_list(const json& list, const std::string& where) const {
+    if (!list.is_array()) fail(where + ": expected a list of nodes");
+    for (const json& n : list) node_name(n, where);
+  }
+  void robot_list(const json& e, const std::string& where) const {
+    auto list = e.find("robots");
+    if (list == e.end() || !list->is_array()) fail(where + ": missing array \"robots\"");
+    for (const json& name : *list) robot_name(name, where);
+  }
+  static std::string dumped(const json& j) { return text::one_line(j.dump(), 60); }
 
   void header(const json& h) {
     if (h.value("type", json()) != "header") {
@@ -110,14 +134,17 @@ class TraceChecker {
     auto format = h.find("format");
     if (format == h.end() || !format->is_string()) fail("header: missing string \"format\"");
     if (*format != kTraceFormat) {
-      fail(fmt::format("header: unsupported format '{}' (this viewer reads {})",
-                       printable(format->get_ref<const std::string&>()), kTraceFormat));
+      fail(fmt::format("header: unsupported format {} (this viewer reads {})",
+                       text::quoted(format->get_ref<const std::string&>()), kTraceFormat));
     }
     optional_number(h, "duration", "header");
+    optional_number(h, "seed", "header");
+    optional_string(h, "planner", "header");
     auto map = h.find("map");
     if (map == h.end() || !map->is_object()) fail("header: missing object \"map\"");
     auto nodes = map->find("nodes");
     auto edges = map->find("edges");
+    optional_string(*map, "name", "header: map");
     if (nodes == map->end() || !nodes->is_array()) fail("header: missing array \"map.nodes\"");
     if (edges == map->end() || !edges->is_array()) fail("header: missing array \"map.edges\"");
     for (std::size_t i = 0; i < nodes->size(); ++i) {
@@ -129,7 +156,7 @@ class TraceChecker {
       number_field(n, "x", where);
       number_field(n, "y", where);
       if (!nodes_.insert(name).second) {
-        fail(fmt::format("{}: duplicate node name '{}'", where, printable(name)));
+        fail(fmt::format("{}: duplicate node name {}", where, text::quoted(name)));
       }
     }
     for (std::size_t i = 0; i < edges->size(); ++i) {
@@ -140,6 +167,8 @@ class TraceChecker {
       known_node(e, "to", where);
       optional_number(e, "length", where);
       optional_number(e, "max_speed", where);
+      optional_number(e, "envelope_width", where);
+      optional_string(e, "restriction", where);
     }
     auto robots = h.find("robots");
     if (robots == h.end() || !robots->is_array()) fail("header: missing array \"robots\"");
@@ -150,9 +179,18 @@ class TraceChecker {
       if (!is_name(r.value("name", json()))) fail(where + ": missing robot name");
       known_node(r, "start", where);
       optional_number(r, "speed", where);
+      optional_number(r, "width", where);
+      optional_string(r, "type", where);
+      if (r.contains("attributes")) {
+        const json& a = r["attributes"];
+        if (!a.is_array() ||
+            !std::all_of(a.begin(), a.end(), [](const json& x) { return x.is_string(); })) {
+          fail(where + ": \"attributes\" must be a list of names");
+        }
+      }
       const std::string& name = r["name"].get_ref<const std::string&>();
       if (!robots_.insert(name).second) {
-        fail(fmt::format("{}: duplicate robot name '{}'", where, printable(name)));
+        fail(fmt::format("{}: duplicate robot name {}", where, text::quoted(name)));
       }
     }
   }
@@ -165,6 +203,7 @@ class TraceChecker {
     if (type == "header") fail("a second header");
     if (type == "summary") {
       seen_summary_ = true;
+      summary(e);
       return;
     }
     const std::string where = type;
@@ -184,6 +223,7 @@ class TraceChecker {
     } else if (type == "task") {
       known_robot(e, where);
       known_node(e, "goal", where);
+      if (e.contains("start")) known_node(e, "start", where);
       optional_number(e, "optimal", where);
     } else if (type == "complete") {
       known_robot(e, where);
@@ -194,23 +234,88 @@ class TraceChecker {
       known_robot(e, where);
       known_node(e, "to", where);
     } else if (type == "collision" || type == "deadlock") {
-      auto list = e.find("robots");
-      if (list == e.end() || !list->is_array()) fail(where + ": missing array \"robots\"");
-      for (const json& name : *list) {
-        if (!name.is_string() || !robots_.contains(name.get_ref<const std::string&>())) {
-          fail(fmt::format("{}: unknown robot {}", where, printable(name.dump())));
-        }
-      }
+      robot_list(e, where);
+      optional_string(e, "kind", where);
     } else if (type == "plan") {
-      if (e.contains("fragments")) {
-        const json& f = e["fragments"];
-        if (!f.is_object()) fail("plan: \"fragments\" must map robot names to lists of nodes");
-        for (const auto& [robot, list] : f.items()) {
-          if (!list.is_array()) fail(fmt::format("plan: fragments of '{}' must be a list", robot));
+      plan(e);
+    }
+  }
+
+  void plan(const json& e) const {
+    optional_number(e, "wall_us", "plan");
+    if (e.contains("fragments")) {
+      const json& f = e["fragments"];
+      if (!f.is_object()) fail("plan: \"fragments\" must map robot names to lists of nodes");
+      for (const auto& [robot, list] : f.items()) {
+        robot_name(json(robot), "plan: fragments");
+        if (!list.is_array()) {
+          fail(fmt::format("plan: fragments of {} must be a list", text::quoted(robot)));
         }
+        node_list(list, "plan: fragments of " + text::quoted(robot));
       }
-      if (e.contains("critical") && !e["critical"].is_array()) {
-        fail("plan: \"critical\" must be a list of nodes");
+    }
+    if (e.contains("critical")) node_list(e["critical"], "plan: \"critical\"");
+    if (e.contains("deadlocks")) {
+      const json& d = e["deadlocks"];
+      if (!d.is_array()) fail("plan: \"deadlocks\" must be a list of {kind, robots}");
+      for (const json& item : d) {
+        if (!item.is_object()) fail("plan: \"deadlocks\" must be a list of {kind, robots}");
+        optional_string(item, "kind", "plan: deadlocks");
+        robot_list(item, "plan: deadlocks");
+      }
+    }
+    if (e.contains("deferrals")) {
+      const json& d = e["deferrals"];
+      if (!d.is_object()) fail("plan: \"deferrals\" must map robot names to nodes");
+      for (const auto& [robot, to] : d.items()) {
+        robot_name(json(robot), "plan: deferrals");
+        node_name(to, "plan: deferrals of " + text::quoted(robot));
+      }
+    }
+  }
+
+  // The summary's fields and their types. Fields not listed are kept but never shown.
+  enum class Shape { kNumber, kNumberObject, kNumberList };
+  void summary(const json& s) const {
+    static constexpr std::pair<const char*, Shape> kFields[] = {
+        {"throughput", Shape::kNumber},
+        {"poe_task", Shape::kNumber},
+        {"poe_avg", Shape::kNumber},
+        {"plan_calls", Shape::kNumber},
+        {"plan_wall_us_p50", Shape::kNumber},
+        {"plan_wall_us_max", Shape::kNumber},
+        {"waiting_share", Shape::kNumber},
+        {"longest_stuck_s", Shape::kNumber},
+        {"robots_stuck_at_end", Shape::kNumber},
+        {"collisions", Shape::kNumberObject},
+        {"deadlocks", Shape::kNumberObject},
+        {"tasks_per_robot", Shape::kNumberList},
+    };
+    // null stands for an undefined number (a POE without tasks).
+    auto number = [](const json& v) {
+      return v.is_null() || (v.is_number() && std::isfinite(v.get<double>()));
+    };
+    for (const auto& [key, shape] : kFields) {
+      auto it = s.find(key);
+      if (it == s.end()) continue;
+      bool ok = false;
+      switch (shape) {
+        case Shape::kNumber:
+          ok = number(*it);
+          break;
+        case Shape::kNumberObject:
+          ok = it->is_object() && std::all_of(it->begin(), it->end(), number);
+          break;
+        case Shape::kNumberList:
+          ok = it->is_array() && std::all_of(it->begin(), it->end(), number);
+          break;
+      }
+      if (!ok) {
+        fail(fmt::format("summary: \"{}\" must be {}, got {}", key,
+                         shape == Shape::kNumber         ? "a number"
+                         : shape == Shape::kNumberObject ? "an object of numbers"
+                                                         : "a list of numbers",
+                         dumped(*it)));
       }
     }
   }
@@ -296,7 +401,7 @@ std::string render_replay_html(std::string_view trace_jsonl, const std::string& 
   std::string page;
   page.reserve(page_template.size() + data.size() + source_name.size());
   page.append(page_template, 0, title_at);
-  page += html_escape(source_name);
+  page += html_escape(text::to_valid_utf8(source_name));
   page.append(page_template, title_at + kTitleMarker.size(),
               trace_at - title_at - kTitleMarker.size());
   page += data;
@@ -305,42 +410,11 @@ std::string render_replay_html(std::string_view trace_jsonl, const std::string& 
 }
 
 void write_replay_html(const std::filesystem::path& trace, const std::filesystem::path& out) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(out, ec) && fs::equivalent(trace, out, ec)) {
-    throw Error(fmt::format("{}: the output would overwrite the trace", out.string()));
-  }
-  std::string text;
-  {
-    std::ifstream in(trace, std::ios::binary);
-    if (!in) throw Error(fmt::format("{}: cannot open the trace", trace.string()));
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    if (in.bad()) throw Error(fmt::format("{}: cannot read the trace", trace.string()));
-    text = std::move(buf).str();
-  }
-  const std::string page = render_replay_html(text, trace.string());
-
-  // Write beside the target, then rename: readers never see a partial page.
-  std::random_device rd;
-  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  const fs::path tmp = dir / fmt::format(".{}.tmp-{:08x}", out.filename().string(), rd());
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    if (!o) throw Error(fmt::format("{}: cannot write the replay page", out.string()));
-    o.write(page.data(), static_cast<std::streamsize>(page.size()));
-    o.close();
-    if (!o) {
-      fs::remove(tmp, ec);
-      throw Error(fmt::format("{}: cannot write the replay page", out.string()));
-    }
-  }
-  fs::rename(tmp, out, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw Error(fmt::format("{}: cannot write the replay page: {}", out.string(), ec.message()));
-  }
+  files::check_distinct({{"TRACE", trace}}, {{"-o", out}});
+  files::OutputFile page_file(out, "the replay page");  // refuses a bad output before the work
+  const std::string text = files::read_file(trace, "trace");
+  page_file.stream() << render_replay_html(text, trace.string());
+  page_file.commit();
 }
 
 }  // namespace mrpp::viewer

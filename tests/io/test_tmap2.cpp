@@ -683,7 +683,7 @@ map::Map hand_built() {
   b.set_name("it's a \"test\" map");
   b.add_node("a", 0.1, 0.2, {"row-1", "183-184"});
   b.add_node("1", 1.0 / 3.0, -2.5e-7);  // a name that looks like a number
-  b.add_node("true", 1e21, 4.0);        // ... and like a boolean
+  b.add_node("true", 1e9, 4.0);  // ... and like a boolean; x at the coordinate limit, "1.0e+09"
   b.add_node("x: y # z", -0.0, 7.0, {"'quoted'"});
   b.add_node("tab\there", 3.0, 3.0);
   map::EdgeSpec narrow;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -53,12 +54,20 @@ std::vector<std::string> trial_commands(const ExperimentSpec& spec,
                                         const std::filesystem::path& mrpp_binary,
                                         const std::filesystem::path& out_dir);
 
-/// Checks a spec before anything runs: known planners, positive sizes, fleets that fit the map.
+/// Checks a spec before anything runs: known planners, positive sizes, fleets that fit the map,
+/// no fleet size, seed or planner given twice, a map name that trials.csv can hold.
 /// Throws ConfigError / UnknownNameError.
 void validate_spec(const ExperimentSpec& spec);
 
-/// Parses "5-10", "5,7,9" or "3" (inclusive ranges, comma lists, mixed) into numbers; throws
-/// ConfigError naming `what` on anything else.
-std::vector<std::int64_t> parse_number_list(const std::string& text, const std::string& what);
+/// Lists are at most this long (parse_number_list).
+inline constexpr std::size_t kMaxListedNumbers = 100'000;
+
+/// Parses "5-10", "5,7,9" or "3" (inclusive ranges, comma lists, mixed) into numbers from `min`
+/// to `max`; throws ConfigError naming `what` on anything else, on a number out of that range
+/// and on more than kMaxListedNumbers numbers.
+std::vector<std::int64_t> parse_number_list(
+    const std::string& text, const std::string& what,
+    std::int64_t min = std::numeric_limits<std::int64_t>::min(),
+    std::int64_t max = std::numeric_limits<std::int64_t>::max());
 
 }  // namespace mrpp::experiment

@@ -21,8 +21,13 @@ struct RobotProfile {
 
 /// Evaluates an LCAS-style restriction expression for a robot: `True`, `False`, identifiers (true
 /// when equal to the robot's type or one of its attributes), `and`/`or`/`not` (also `&`, `|`, `!`)
-/// and parentheses. Throws ConfigError naming the expression when it does not parse.
+/// and parentheses, nested at most map::kMaxRestrictionDepth deep. Throws ConfigError naming the
+/// expression when it does not parse.
 bool evaluate_restriction(std::string_view expression, const RobotProfile& robot);
+
+/// Checks that `expression` parses (the map readers call it for every expression at load), with
+/// at most map::kMaxRestrictionDepth levels of nesting. Throws ConfigError naming it otherwise.
+void check_restriction(std::string_view expression);
 
 /// Which edges a robot may use.
 class EdgePermissions {
