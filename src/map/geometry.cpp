@@ -136,8 +136,8 @@ std::vector<std::pair<EdgeId, EdgeId>> find_crossing_segments(const Map& m,
         out.emplace_back(std::min(a, b), std::max(a, b));
         if (out.size() > pair_budget) {
           throw CrossingLimitError(fmt::format(
-              "more than {} pairs of edges cross ({} per edge on average at most); is this "
-              "several maps stacked on one another?",
+              "more than {} pairs of edges cross (at most {} per edge on average are "
+              "allowed); is this several maps stacked on one another?",
               pair_budget, kCrossingPairsPerSegment));
         }
       }
