@@ -181,6 +181,75 @@ TEST(Replay, BadTracesNameTheLine) {
   }
 }
 
+// Every field the page reads has its type checked (the page shows none of them as markup, but a
+// trace the checker passes must also be one the page can draw).
+TEST(Replay, EveryFieldThePageUsesIsTypeChecked) {
+  const std::string h = kHeader + "\n";
+  auto with_header = [](const std::string& from, const std::string& to) {
+    std::string t = kHeader;
+    t.replace(t.find(from), from.size(), to);
+    return t + "\n";
+  };
+  struct Case {
+    std::string trace;
+    std::string expected;
+  };
+  const Case cases[] = {
+      {h + R"({"type":"summary","throughput":"<img src=x onerror=alert(1)>"})" + "\n",
+       "run.jsonl: line 2: summary: \"throughput\" must be a number, got \"<img src=x"},
+      {h + R"({"type":"summary","poe_avg":[1]})" + "\n",
+       "run.jsonl: line 2: summary: \"poe_avg\" must be a number"},
+      {h + R"({"type":"summary","collisions":{"node":"1"}})" + "\n",
+       "run.jsonl: line 2: summary: \"collisions\" must be an object of numbers"},
+      {h + R"({"type":"summary","tasks_per_robot":[1,"x"]})" + "\n",
+       "run.jsonl: line 2: summary: \"tasks_per_robot\" must be a list of numbers"},
+      {h + R"({"type":"plan","t":1,"fragments":{"r0":["b",7]}})" + "\n",
+       "run.jsonl: line 2: plan: fragments of 'r0': expected a node name, got 7"},
+      {h + R"({"type":"plan","t":1,"fragments":{"r9":["b"]}})" + "\n",
+       "run.jsonl: line 2: plan: fragments: unknown robot \"r9\""},
+      {h + R"({"type":"plan","t":1,"critical":["b","zz"]})" + "\n",
+       "run.jsonl: line 2: plan: \"critical\": unknown node 'zz'"},
+      {h + R"({"type":"plan","t":1,"deadlocks":[{"kind":3,"robots":["r0"]}]})" + "\n",
+       "run.jsonl: line 2: plan: deadlocks: missing string \"kind\""},
+      {h + R"({"type":"plan","t":1,"deadlocks":{"kind":"cycle"}})" + "\n",
+       "run.jsonl: line 2: plan: \"deadlocks\" must be a list"},
+      {h + R"({"type":"plan","t":1,"deferrals":{"r0":["b"]}})" + "\n",
+       "run.jsonl: line 2: plan: deferrals of 'r0': expected a node name"},
+      {h + R"({"type":"plan","t":1,"wall_us":"fast"})" + "\n",
+       "run.jsonl: line 2: plan: missing number \"wall_us\""},
+      {h + R"({"type":"collision","t":1,"kind":{"a":1},"robots":["r0"]})" + "\n",
+       "run.jsonl: line 2: collision: missing string \"kind\""},
+      {h + R"({"type":"task","t":1,"robot":"r0","goal":"d","start":"zz"})" + "\n",
+       "run.jsonl: line 2: task: unknown node 'zz'"},
+      {with_header(R"("planner":"test")", R"("planner":["test"])"),
+       "run.jsonl: line 1: header: missing string \"planner\""},
+      {with_header(R"("seed":1)", R"("seed":"1")"),
+       "run.jsonl: line 1: header: missing number \"seed\""},
+      {with_header(R"("name":"tiny")", R"("name":{"x":1})"),
+       "run.jsonl: line 1: header: map: missing string \"name\""},
+      {with_header(R"("speed":1,"start":"a")", R"("speed":"1","start":"a")"),
+       "run.jsonl: line 1: robots[0]: missing number \"speed\""},
+      {with_header(R"("start":"a"})", R"("start":"a","attributes":[1]})"),
+       "run.jsonl: line 1: robots[0]: \"attributes\" must be a list of names"},
+      {h + R"({"type":"plan","t":1e400})" + "\n", "run.jsonl: line 2: invalid JSON: "},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = error_of(c.trace);
+    EXPECT_EQ(msg.rfind(c.expected, 0), 0u) << "got: " << msg << "\nexpected: " << c.expected;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+  // Strings with markup are fine where a string belongs: the page shows them as text, and the
+  // data block holds no '<' at all.
+  const std::string hostile =
+      with_header(R"("planner":"test")", R"("planner":"<img src=x onerror=alert(1)>")") +
+      R"({"type":"deadlock","t":1,"robots":["r0"],"kind":"</script><script>alert(2)</script>"})" +
+      "\n" + R"({"type":"summary","throughput":1,"note":"<b>not shown</b>"})" + "\n";
+  const std::string page = render_replay_html(hostile, "run.jsonl");
+  EXPECT_EQ(embedded_data(page).find('<'), std::string::npos);
+  EXPECT_EQ(page.find("<img"), std::string::npos);
+  EXPECT_EQ(page.find("alert(2)</script>"), std::string::npos);
+}
+
 TEST(Replay, NamesAndDataThatLookLikeMarkersStayPut) {
   const std::string trace =
       kHeader + "\n" + R"({"type":"plan","t":1,"note":"@@MRPP_TITLE@@"})" + "\n";

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Driver of the ctest test `viewer_browser`: makes a one-hour, 10-robot trace on the Clock House
 # map, writes its replay page with `mrpp view`, and checks the page in headless Chromium
-# (replay.test.mjs). The screenshot goes to WORK_DIR/replay.png (or $MRPP_SCREENSHOT).
+# (replay.test.mjs), then opens hostile traces there (hostile.test.mjs). The screenshot goes to
+# WORK_DIR/replay.png (or $MRPP_SCREENSHOT).
 #
 # usage: run.sh MRPP_BINARY SOURCE_DIR [WORK_DIR]
 #
@@ -48,3 +49,6 @@ fi
 MRPP_TRACE="$TMP/trace.jsonl" MRPP_REPLAY_HTML="$TMP/replay.html" \
   MRPP_SCREENSHOT="${MRPP_SCREENSHOT:-$WORK/replay.png}" MRPP_CHROMIUM="$CHROMIUM" \
   node --test "$HERE/replay.test.mjs"
+
+# Hostile traces: names from `mrpp simulate`, and payloads in every field (hostile.test.mjs).
+MRPP_BINARY="$MRPP" MRPP_CHROMIUM="$CHROMIUM" node --test "$HERE/hostile.test.mjs"
