@@ -12,6 +12,7 @@ endif()
 option(MRPP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MRPP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MRPP_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MRPP_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; see scripts/fuzz.sh)" OFF)
 
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -48,6 +49,30 @@ target_link_libraries(mrpp_core PUBLIC yaml-cpp nlohmann_json::nlohmann_json fmt
                                 PRIVATE mrpp_warnings mrpp_sanitize)
 target_link_options(mrpp_core PUBLIC $<$<BOOL:${MRPP_SANITIZE}>:-fsanitize=address,undefined>)
 target_compile_definitions(mrpp_core PRIVATE MRPP_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+
+# --- libFuzzer harnesses (scripts/fuzz.sh builds them with clang-14 in build-fuzz/) ------------
+# They link only the loaders and what those use (a quicker build; planners and the simulator are
+# not fuzzed), instrumented for coverage.
+if(MRPP_FUZZ)
+  file(GLOB MRPP_FUZZ_LIB_SOURCES CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/src/map/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/routing/*.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/fleet.cpp)
+  add_library(mrpp_fuzz_core STATIC ${MRPP_FUZZ_LIB_SOURCES} ${MRPP_VIEWER_EMBED})
+  target_include_directories(mrpp_fuzz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(mrpp_fuzz_core PUBLIC yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
+                                       PRIVATE mrpp_warnings mrpp_sanitize)
+  target_compile_options(mrpp_fuzz_core PRIVATE -fsanitize=fuzzer-no-link)
+  file(GLOB MRPP_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  foreach(src ${MRPP_FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE mrpp_fuzz_core mrpp_warnings mrpp_sanitize)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
 
 file(GLOB MRPP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/mrpp/*.cpp)
 add_executable(mrpp ${MRPP_APP_SOURCES})

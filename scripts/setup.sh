@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs, from Debian's packages and only when missing, everything mrpp needs to build, test,
-# draw figures and run the browser test. Run as root on Debian 12. Safe to run again.
+# draw figures, run the browser test and fuzz the loaders (clang-14 and its libFuzzer runtime).
+# Run as root on Debian 12. Safe to run again.
 set -euo pipefail
 
 packages=(
@@ -9,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-yaml
   parallel chromium
+  clang-14 libclang-rt-14-dev
 )
 # Node.js and npm drive the browser test; keep a Node that is already installed.
 command -v node >/dev/null 2>&1 || packages+=(nodejs)

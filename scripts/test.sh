@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test: the Release build (unit, conformance, CLI, figures, browser
-# replay) and then the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# replay), the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer, and a short
+# libFuzzer session over the loaders (scripts/fuzz.sh, 60 s a loader; longer: scripts/fuzz.sh 600).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup.sh"
@@ -14,3 +15,6 @@ bash "$root/scripts/build.sh" "$root/build-asan" -DMRPP_SANITIZE=ON -DMRPP_BUILD
   -DCMAKE_BUILD_TYPE=RelWithDebInfo
 (cd "$root/build-asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L unit)
+
+echo "== libFuzzer over the loaders (tmap2, MovingAI, fleet, trace), 60 s each"
+bash "$root/scripts/fuzz.sh" 60

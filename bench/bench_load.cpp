@@ -1,0 +1,172 @@
+// Loading a tmap2 costs time and memory in proportion to the file's size, whatever the file
+// claims (docs/map-format.md, "Limits"). For each file: wall time per byte (time/B, "9.5n" = 9.5
+// ns), the peak of heap memory in use while loading per byte of file (peak_B/B), and the same for
+// the hostile files of the review, which must be refused as fast.
+//
+//   build/bench_load --benchmark_min_time=0.2
+//
+// Files: the two real maps, generated polytunnel farms of 1 to 64 tunnels (so a size ladder:
+// the ns/B of a linear loader stays flat), and the bombs: a deeply nested restriction, merge keys
+// doubling over 40 levels, 40 stacked copies of one row, 120 copies of the default farm (98 MB).
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <new>
+#include <sstream>
+#include <string>
+
+#include "mrpp/core/error.hpp"
+#include "mrpp/io/tmap2.hpp"
+#include "mrpp/map/default_map.hpp"
+#include "mrpp/map/polytunnel.hpp"
+
+// ---- heap accounting: bytes in use now and the peak since reset ------------------------------
+namespace {
+std::atomic<std::size_t> g_in_use{0}, g_peak{0};
+void note_alloc(std::size_t n) {
+  const std::size_t now = g_in_use.fetch_add(n) + n;
+  std::size_t peak = g_peak.load();
+  while (now > peak && !g_peak.compare_exchange_weak(peak, now)) {
+  }
+}
+}  // namespace
+
+// Each block carries its size in front, so delete can count it.
+void* operator new(std::size_t n) {
+  auto* p = static_cast<std::size_t*>(std::malloc(n + sizeof(std::max_align_t)));
+  if (p == nullptr) throw std::bad_alloc();
+  *p = n;
+  note_alloc(n);
+  return reinterpret_cast<char*>(p) + sizeof(std::max_align_t);
+}
+void operator delete(void* q) noexcept {
+  if (q == nullptr) return;
+  auto* p = reinterpret_cast<std::size_t*>(static_cast<char*>(q) - sizeof(std::max_align_t));
+  g_in_use.fetch_sub(*p);
+  std::free(p);
+}
+void operator delete(void* q, std::size_t) noexcept {
+  operator delete(q);
+}
+
+namespace {
+
+std::string slurp(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string farm_text(std::size_t tunnels) {
+  mrpp::map::PolytunnelParams p = mrpp::map::default_polytunnel_params();
+  p.tunnels = tunnels;
+  std::ostringstream out;
+  mrpp::io::write_tmap2(mrpp::map::generate_polytunnel(p), out);
+  return out.str();
+}
+
+std::string nested_restriction() {
+  const std::string deep(200'000, '(');
+  return "nodes:\n- node:\n    name: a\n    pose: {position: {x: 0, y: 0}}\n    edges:\n"
+         "    - node: b\n      restrictions_planning: '" +
+         deep + "x" + std::string(200'000, ')') +
+         "'\n- node:\n    name: b\n    pose: {position: {x: 1, y: 0}}\n";
+}
+
+std::string merge_chain() {
+  std::string text = "base0: &m0 {k0: 0}\n";
+  for (int i = 1; i <= 40; ++i)
+    text += fmt::format("base{0}: &m{0}\n  <<: [*m{1}, *m{1}]\n  k{0}: {0}\n", i, i - 1);
+  return text + "nodes:\n- node:\n    <<: *m40\n    name: a\n    pose: {position: {x: 0, y: 0}}\n";
+}
+
+std::string stacked_rows() {
+  std::string text = "nodes:\n";
+  for (int copy = 0; copy < 40; ++copy) {
+    for (int i = 0; i < 200; ++i) {
+      text += fmt::format(
+          "- node: {{name: c{0}-{1}, pose: {{position: {{x: {1}, y: 0}}}}{2}}}\n", copy, i,
+          i + 1 < 200 ? fmt::format(", edges: [{{node: c{}-{}}}]", copy, i + 1) : std::string());
+    }
+  }
+  return text;
+}
+
+/// Copies of the default farm's text with renamed nodes, all at the same place.
+std::string stacked_farms(int copies) {
+  std::ostringstream out;
+  mrpp::io::write_tmap2(mrpp::map::default_map(), out);
+  const std::string one = out.str();
+  const std::size_t nodes_at = one.find("nodes:\n") + 7, tail_at = one.find("\npointset:");
+  const std::string body = one.substr(nodes_at, tail_at - nodes_at);
+  std::string text = "nodes:\n";
+  for (int k = 0; k < copies; ++k) {
+    std::string b = body;
+    // Node names are quoted 'x'; prefix every quoted name with the copy number.
+    for (std::size_t at = 0; (at = b.find("'t", at)) != std::string::npos; at += 4) {
+      b.insert(at + 1, fmt::format("c{}-", k));
+    }
+    text += b + "\n";
+  }
+  return text;
+}
+
+void load(benchmark::State& state, const std::string& text, bool expect_refusal) {
+  std::size_t peak = 0;
+  for (auto _ : state) {
+    const std::size_t base = g_in_use.load();
+    g_peak.store(base);
+    try {
+      benchmark::DoNotOptimize(mrpp::io::parse_tmap2(text, "bench.tmap2"));
+      if (expect_refusal) state.SkipWithError("a bomb was accepted");
+    } catch (const mrpp::MapError&) {
+      if (!expect_refusal) state.SkipWithError("a map was refused");
+    }
+    peak = std::max(peak, g_peak.load() - base);
+  }
+  const double bytes = static_cast<double>(text.size());
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
+  state.counters["file_MB"] = bytes / 1e6;
+  // Seconds of wall time per byte of file (printed as e.g. "9.5n": 9.5 ns per byte).
+  state.counters["time/B"] = benchmark::Counter(
+      bytes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["peak_B/B"] = static_cast<double>(peak) / bytes;
+}
+
+void register_all() {
+  const std::filesystem::path maps = std::filesystem::path(MRPP_DATA_DIR) / "maps";
+  struct File {
+    std::string name, text;
+    bool bomb;
+  };
+  static std::vector<File> files;
+  files.push_back({"riseholme", slurp(maps / "riseholme.tmap2"), false});
+  files.push_back({"clockhouse", slurp(maps / "clockhouse_transportation_rowtagged.tmap2"), false});
+  for (std::size_t t : {1, 4, 16, 64})
+    files.push_back({fmt::format("farm_{}_tunnels", t), farm_text(t), false});
+  files.push_back({"bomb_nested_restriction", nested_restriction(), true});
+  files.push_back({"bomb_merge_chain_40", merge_chain(), false});  // loads: memoised, tiny
+  files.push_back({"bomb_stacked_rows_40", stacked_rows(), true});
+  files.push_back({"bomb_stacked_farms_120", stacked_farms(120), true});
+  for (const File& f : files) {
+    benchmark::RegisterBenchmark(("BM_load/" + f.name).c_str(), [&f](benchmark::State& s) {
+      load(s, f.text, f.bomb);
+    })->Unit(benchmark::kMillisecond);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,3 @@
+robots:
+- &r {name: x, speed: 0.5}
+- {<<: *r, name: y}
