@@ -123,5 +123,6 @@ if(MRPP_BUILD_BENCH)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE mrpp::core benchmark::benchmark mrpp_warnings)
     target_compile_definitions(${name} PRIVATE MRPP_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)  # support/
   endforeach()
 endif()

@@ -24,6 +24,7 @@
 #include "mrpp/io/tmap2.hpp"
 #include "mrpp/map/default_map.hpp"
 #include "mrpp/map/polytunnel.hpp"
+#include "support/hostile_maps.hpp"
 
 // ---- heap accounting: bytes in use now and the peak since reset ------------------------------
 namespace {
@@ -69,33 +70,6 @@ std::string farm_text(std::size_t tunnels) {
   std::ostringstream out;
   mrpp::io::write_tmap2(mrpp::map::generate_polytunnel(p), out);
   return out.str();
-}
-
-std::string nested_restriction() {
-  const std::string deep(200'000, '(');
-  return "nodes:\n- node:\n    name: a\n    pose: {position: {x: 0, y: 0}}\n    edges:\n"
-         "    - node: b\n      restrictions_planning: '" +
-         deep + "x" + std::string(200'000, ')') +
-         "'\n- node:\n    name: b\n    pose: {position: {x: 1, y: 0}}\n";
-}
-
-std::string merge_chain() {
-  std::string text = "base0: &m0 {k0: 0}\n";
-  for (int i = 1; i <= 40; ++i)
-    text += fmt::format("base{0}: &m{0}\n  <<: [*m{1}, *m{1}]\n  k{0}: {0}\n", i, i - 1);
-  return text + "nodes:\n- node:\n    <<: *m40\n    name: a\n    pose: {position: {x: 0, y: 0}}\n";
-}
-
-std::string stacked_rows() {
-  std::string text = "nodes:\n";
-  for (int copy = 0; copy < 40; ++copy) {
-    for (int i = 0; i < 200; ++i) {
-      text += fmt::format(
-          "- node: {{name: c{0}-{1}, pose: {{position: {{x: {1}, y: 0}}}}{2}}}\n", copy, i,
-          i + 1 < 200 ? fmt::format(", edges: [{{node: c{}-{}}}]", copy, i + 1) : std::string());
-    }
-  }
-  return text;
 }
 
 /// Copies of the default farm's text with renamed nodes, all at the same place.
@@ -150,9 +124,10 @@ void register_all() {
   files.push_back({"clockhouse", slurp(maps / "clockhouse_transportation_rowtagged.tmap2"), false});
   for (std::size_t t : {1, 4, 16, 64})
     files.push_back({fmt::format("farm_{}_tunnels", t), farm_text(t), false});
-  files.push_back({"bomb_nested_restriction", nested_restriction(), true});
-  files.push_back({"bomb_merge_chain_40", merge_chain(), false});  // loads: memoised, tiny
-  files.push_back({"bomb_stacked_rows_40", stacked_rows(), true});
+  files.push_back({"bomb_nested_restriction", mrpp::test::nested_restriction_map(200'000), true});
+  files.push_back(
+      {"bomb_merge_chain_40", mrpp::test::merge_chain_map(40), false});  // loads: memoised, tiny
+  files.push_back({"bomb_stacked_rows_40", mrpp::test::stacked_rows_map(40, 200), true});
   files.push_back({"bomb_stacked_farms_120", stacked_farms(120), true});
   for (const File& f : files) {
     benchmark::RegisterBenchmark(("BM_load/" + f.name).c_str(), [&f](benchmark::State& s) {

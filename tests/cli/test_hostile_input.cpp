@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mrpp/core/text.hpp"
+#include "support/hostile_maps.hpp"
 #include "support/mrpp_cli.hpp"
 #include "support/temp_files.hpp"
 
@@ -140,30 +141,14 @@ TEST_F(CliHostile, ExitTwoNotThree) {
 /// quickly. The time limit here only guards against a hang; bench_io measures the speed.
 TEST_F(CliHostile, LoaderBombsEndQuickly) {
   using namespace std::string_literals;
-  std::string merge = "base0: &m0 {k0: 0}\n";
-  for (int i = 1; i <= 40; ++i)
-    merge += fmt::format("base{0}: &m{0}\n  <<: [*m{1}, *m{1}]\n  k{0}: {0}\n", i, i - 1);
-  merge +=
-      "nodes:\n- node:\n    <<: *m40\n    name: a\n    pose: {position: {x: 0, y: 0}}\n"
-      "    restrictions_planning: 'not (x'\n";
-  std::string stacked = "nodes:\n";
-  for (int copy = 0; copy < 40; ++copy) {
-    for (int i = 0; i < 200; ++i) {
-      stacked += fmt::format(
-          "- node: {{name: c{0}-{1}, pose: {{position: {{x: {1}, y: 0}}}}{2}}}\n", copy, i,
-          i + 1 < 200 ? fmt::format(", edges: [{{node: c{}-{}}}]", copy, i + 1) : "");
-    }
-  }
-  const std::string two = "- node:\n    name: b\n    pose: {position: {x: 1, y: 0}}\n";
+  const std::string merge =
+      mrpp::test::merge_chain_map(40) + "    restrictions_planning: 'not (x'\n";
+  const std::string stacked = mrpp::test::stacked_rows_map(40, 200);
   struct Bomb {
     std::string name, text, needle;
   };
   const Bomb bombs[] = {
-      {"parens",
-       "nodes:\n- node:\n    name: a\n    pose: {position: {x: 0, y: 0}}\n    edges:\n    - node: "
-       "b\n"
-       "      restrictions_planning: '" +
-           std::string(200'000, '(') + "x" + std::string(200'000, ')') + "'\n" + two,
+      {"parens", mrpp::test::nested_restriction_map(200'000),
        "line 7: edge 'a_b': restriction expression"},
       {"far",
        "nodes:\n- node:\n    name: a\n    pose: {position: {x: 0, y: 0}}\n    edges: [{node: b, "

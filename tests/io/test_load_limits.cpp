@@ -11,6 +11,7 @@
 #include "mrpp/io/movingai.hpp"
 #include "mrpp/io/tmap2.hpp"
 #include "mrpp/map/limits.hpp"
+#include "support/hostile_maps.hpp"
 
 namespace mrpp::io {
 namespace {
@@ -41,8 +42,7 @@ std::string with_restriction(const std::string& restriction) {
 
 TEST_P(LoadLimits, DeeplyNestedRestrictionIsRefusedAtLoadWithTheLine) {
   const int depth = 200'000;
-  const std::string msg =
-      error(with_restriction(std::string(depth, '(') + "x" + std::string(depth, ')')));
+  const std::string msg = error(mrpp::test::nested_restriction_map(depth));
   EXPECT_CONTAINS(msg, "bomb.tmap2: line 7: edge 'a_b': restriction expression '((((");
   EXPECT_CONTAINS(msg, "nested too deeply");
   EXPECT_LT(msg.size(), 400u);  // the expression is quoted, not printed whole
@@ -119,14 +119,7 @@ TEST_P(LoadLimits, AClaimedLengthDoesNotSizeTheCrossingGrid) {
 TEST_P(LoadLimits, StackedCopiesOfAMapAreRefused) {
   // 40 copies of one 200-node row at the same place: every segment crosses (overlaps) about
   // 120 others. No planner can use that, and the pairs would grow with the square of the copies.
-  std::string text = "nodes:\n";
-  for (int copy = 0; copy < 40; ++copy) {
-    for (int i = 0; i < 200; ++i) {
-      text += fmt::format(
-          "- node: {{name: c{0}-{1}, pose: {{position: {{x: {1}, y: 0}}}}{2}}}\n", copy, i,
-          i + 1 < 200 ? fmt::format(", edges: [{{node: c{}-{}}}]", copy, i + 1) : std::string());
-    }
-  }
+  const std::string text = mrpp::test::stacked_rows_map(40, 200);
   EXPECT_CONTAINS(error(text), "bomb.tmap2: more than");
   EXPECT_CONTAINS(error(text), "is this several maps stacked on one another?");
 }
@@ -164,11 +157,7 @@ TEST_P(LoadLimits, InvalidUtf8IsRefused) {
 
 TEST(LoadLimitsFast, MergeChainsAreMemoised) {
   // Each level merges the one before twice: 2^40 steps if merges were followed afresh.
-  std::string text = "base0: &m0 {k0: 0}\n";
-  for (int i = 1; i <= 40; ++i) {
-    text += fmt::format("base{0}: &m{0}\n  <<: [*m{1}, *m{1}]\n  k{0}: {0}\n", i, i - 1);
-  }
-  text += "nodes:\n- node:\n    <<: *m40\n    name: a\n    pose: {position: {x: 0, y: 0}}\n";
+  const std::string text = mrpp::test::merge_chain_map(40);
   const map::Map m = parse_tmap2(text, "merge.tmap2");
   EXPECT_EQ(m.node_count(), 1u);
   // yaml-cpp copies every alias, so it stops at its node budget rather than merging.
