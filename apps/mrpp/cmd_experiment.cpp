@@ -160,8 +160,9 @@ void add_experiment_command(CLI::App& app) {
         if (active && fs::is_empty(dir, ignored)) fs::remove(dir, ignored);
       }
     } cleanup{out_dir, made_out};
-    for (std::size_t i = 1; i < outputs.size(); ++i)
-      files::check_writable(outputs[i].path, "output");
+    for (const files::NamedPath& o : outputs) {
+      if (!o.path.empty()) files::check_writable(o.path, "output");
+    }
     files::StagingDir staging(out_dir, "mrpp-experiment");
 
     ProgressBar bar;
