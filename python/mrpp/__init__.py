@@ -27,11 +27,14 @@ ConfigError = _core.ConfigError
 ConfigError.__doc__ = "A bad configuration value: fleet, duration, planner parameter, ..."
 UnknownNameError = _core.UnknownNameError
 UnknownNameError.__doc__ = "A name (node, planner, robot) that does not exist."
+FileError = _core.FileError
+FileError.__doc__ = "A file that cannot be read or written (missing, unreadable, a folder, ...)."
 
 __all__ = [
     "ConfigError",
     "Edge",
     "Error",
+    "FileError",
     "Map",
     "MapError",
     "Node",

@@ -177,15 +177,22 @@ def simulate(
     return metrics
 
 
-def _number_list(value: Any, what: str) -> list[int]:
-    if isinstance(value, str):
-        return list(_core.parse_number_list(value, what))
+_MAX_ROBOTS = 10_000  # the CLI's --robots limit
+
+
+def _number_list(value: Any, what: str, lowest: int, highest: int = 2**63 - 1) -> list[int]:
+    # Every form goes through the library's list parser, so range errors read as the CLI's.
     if isinstance(value, bool):
         raise TypeError(f"{what} must be an int, a str such as '5-10' or a list of ints")
     if isinstance(value, int):
-        return [value]
-    if isinstance(value, Iterable):
-        return [_integer(v, what) for v in value]
+        value = str(value)
+    elif not isinstance(value, str) and isinstance(value, Iterable):
+        numbers = [str(_integer(v, what)) for v in value]
+        if not numbers:
+            return []
+        value = ",".join(numbers)
+    if isinstance(value, str):
+        return list(_core.parse_number_list(value, what, lowest, highest))
     raise TypeError(f"{what} must be an int, a str such as '5-10' or a list of ints")
 
 
@@ -241,11 +248,8 @@ def experiment(
     jobs = _integer(jobs, "jobs")
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable or None")
-    seed_list = [_seed(s, "seeds") for s in _number_list(seeds, "seeds")]
-    robot_list = _number_list(robots, "robots")
-    for r in robot_list:
-        if not -(2**31) <= r < 2**31:
-            raise _core.ConfigError(f"experiment: fleet size {r} is out of range")
+    seed_list = [_seed(s, "seeds") for s in _number_list(seeds, "seeds", 0)]
+    robot_list = _number_list(robots, "robots", 1, _MAX_ROBOTS)
     text = _core.experiment(
         the_map._handle,
         _planner_list(planners),

@@ -26,6 +26,7 @@
 #include "mrpp/core/error.hpp"
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/experiment/trials.hpp"
+#include "mrpp/io/files.hpp"
 #include "mrpp/io/map_file.hpp"
 #include "mrpp/io/tmap2.hpp"
 #include "mrpp/map/default_map.hpp"
@@ -369,6 +370,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<mrpp::MapError>(m, "MapError", error.ptr());
   py::register_exception<mrpp::ConfigError>(m, "ConfigError", error.ptr());
   py::register_exception<mrpp::UnknownNameError>(m, "UnknownNameError", error.ptr());
+  py::register_exception<mrpp::files::FileError>(m, "FileError", error.ptr());
 
   py::class_<MapHandle, std::shared_ptr<MapHandle>>(m, "MapHandle", "A loaded map (read-only).")
       .def_property_readonly("name", [](const MapHandle& h) { return h.map->name(); })
@@ -446,5 +448,7 @@ PYBIND11_MODULE(_core, m) {
         py::arg("progress"));
   m.def("trial_columns", &trial_columns, "The trials.csv columns, in order.");
   m.def("parse_number_list", &mrpp::experiment::parse_number_list, py::arg("text"), py::arg("what"),
-        "'5-10', '5,7,9' or '3' as a list of numbers.");
+        py::arg("min") = std::numeric_limits<std::int64_t>::min(),
+        py::arg("max") = std::numeric_limits<std::int64_t>::max(),
+        "'5-10', '5,7,9' or '3' as a list of numbers from min to max.");
 }

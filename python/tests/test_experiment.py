@@ -99,7 +99,7 @@ def test_bad_grids_raise_the_cli_s_message(tmp_path, kwargs, flags):
 def test_bad_grid_values():
     with pytest.raises(mrpp.ConfigError, match="--jobs must be at least 1"):
         mrpp.experiment(None, "naive", 3, 1, duration=60, jobs=0)
-    with pytest.raises(mrpp.ConfigError, match="seeds must be an integer from 0"):
+    with pytest.raises(mrpp.ConfigError, match="seeds '-1': '-1' is out of range \\(from 0 to"):
         mrpp.experiment(None, "naive", 3, -1, duration=60, jobs=1)
     with pytest.raises(mrpp.ConfigError, match="experiment: no seeds given"):
         mrpp.experiment(None, "naive", 3, [], duration=60, jobs=1)

@@ -194,7 +194,7 @@ def test_bad_values_are_config_errors(kwargs, message):
 
 
 def test_fleet_file_errors(tmp_path):
-    with pytest.raises(mrpp.ConfigError) as e:
+    with pytest.raises(mrpp.FileError) as e:
         mrpp.simulate(None, fleet=tmp_path / "missing.yaml")
     assert str(e.value) == cli_error("simulate", "--fleet", tmp_path / "missing.yaml")
     (tmp_path / "bad.yaml").write_text("- name: [a\n")
