@@ -11,6 +11,7 @@
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/connectivity.hpp"
 #include "mrpp/routing/route_search.hpp"
+#include "mrpp/sim/coordinator.hpp"
 #include "sim/rng.hpp"
 #include "sim/trace_writer.hpp"
 
@@ -19,13 +20,6 @@ namespace mrpp::sim {
 namespace {
 
 constexpr double kStuckAtEndS = 300.0;
-
-// Appends `item` to a JSON list under construction, with a comma before all but the first.
-// (Not `s += (i ? "," : "") + item`: GCC 12 warns falsely about that with -Wrestrict.)
-void append_item(std::string& s, std::size_t index, const std::string& item) {
-  if (index) s += ',';
-  s += item;
-}
 
 struct Robot {
   const RobotSpec* spec = nullptr;
@@ -37,26 +31,19 @@ struct Robot {
   NodeId goal = kNoNode;
   NodeId task_start = kNoNode;
   double task_t = 0.0, optimal = 0.0, executed = 0.0;
-  bool planned = false;
   std::vector<NodeId> path;  // latest path from the planner; path[pos] == at
   std::size_t pos = 0;
   bool idle = false;
   double idle_since = 0.0;
   int tasks = 0;
-  std::vector<NodeId> last_traced_path;
 
   bool moving() const { return leaving != kNoNode; }
-};
-
-struct ProfileClass {
-  routing::EdgePermissions permissions;
-  std::vector<int> component;  // SCC id per node
 };
 
 class Simulation {
  public:
   explicit Simulation(const SimulationConfig& c)
-      : cfg_(c), m_(*c.map), rng_(c.seed), trace_(c.trace), search_(m_) {}
+      : cfg_(c), m_(*c.map), rng_(c.seed), trace_(c.trace) {}
 
   SimulationResult run();
 
@@ -68,7 +55,6 @@ class Simulation {
   void arrive(Robot& r, double t);
   void mark_idle(Robot& r, double t);
   void clear_idle(Robot& r, double t);
-  std::string plan_fields(const planning::Plan& plan, double wall_us);
   const std::string& rname(const Robot& r) const { return r.spec->name; }
   const std::string& nname(NodeId n) const { return m_.node(n).name; }
   RobotId other_holder(NodeId n, const Robot& self) const;
@@ -78,10 +64,11 @@ class Simulation {
   const map::Map& m_;
   detail::Rng rng_;
   detail::TraceWriter trace_;
-  routing::RouteSearch search_;
-  std::unique_ptr<planning::Planner> planner_;
+  // The planning state, planner and plan checks: the step API's, so both plan alike.
+  std::unique_ptr<Coordinator> coord_;
+  planning::Planner* planner_ = nullptr;
   bool interlock_ = true;
-  std::vector<ProfileClass> classes_;
+  const std::vector<ProfileClass>& classes() const { return coord_->profile_classes(); }
   std::vector<Robot> robots_;
   std::vector<int> hold_count_;  // robots holding each node
   std::vector<int> edge_occ_;    // robots on each edge
@@ -92,7 +79,6 @@ class Simulation {
   std::vector<double> plan_us_;
   metrics::RunMetrics met_;
   double waiting_total_ = 0.0;
-  std::vector<planning::RobotView> views_;
   bool any_idle_ = false;
 };
 
@@ -108,34 +94,15 @@ void Simulation::validate_and_place() {
         "{} robots do not fit map '{}' with {} nodes: every robot needs a node to stand on and a "
         "free node as its goal",
         cfg_.fleet.size(), m_.name(), n_nodes));
-  planner_ = planning::make_planner(cfg_.planner, cfg_.planner_params);
+  // The coordinator checks the fleet and makes the planner and the permission classes.
+  coord_ = std::make_unique<Coordinator>(cfg_.map, cfg_.fleet, cfg_.planner, cfg_.planner_params);
+  planner_ = &coord_->planner();
   interlock_ = !planner_->allows_collisions();
 
   robots_.resize(cfg_.fleet.size());
   for (std::size_t i = 0; i < cfg_.fleet.size(); ++i) {
-    const RobotSpec& spec = cfg_.fleet[i];
-    if (!(spec.profile.speed > 0.0) || !std::isfinite(spec.profile.speed))
-      throw ConfigError(fmt::format("robot '{}': speed must be positive", spec.name));
-    robots_[i].spec = &spec;
-    // Robots with equal profiles share one mask and one component labelling.
-    std::size_t cls = classes_.size();
-    for (std::size_t j = 0; j < i; ++j) {
-      const auto& p = cfg_.fleet[j].profile;
-      if (p.width == spec.profile.width && p.type == spec.profile.type &&
-          p.attributes == spec.profile.attributes) {
-        cls = robots_[j].profile_class;
-        break;
-      }
-    }
-    if (cls == classes_.size()) {
-      ProfileClass pc{routing::EdgePermissions(m_, spec.profile), {}};
-      if (pc.permissions.allowed_count() == 0)
-        throw ConfigError(fmt::format("robot '{}' (type '{}', width {} m) fits no edge of map '{}'",
-                                      spec.name, spec.profile.type, spec.profile.width, m_.name()));
-      pc.component = routing::strongly_connected_components(m_, &pc.permissions);
-      classes_.push_back(std::move(pc));
-    }
-    robots_[i].profile_class = cls;
+    robots_[i].spec = &cfg_.fleet[i];
+    robots_[i].profile_class = coord_->class_index(static_cast<RobotId>(i));
   }
 
   hold_count_.assign(n_nodes, 0);
@@ -155,7 +122,7 @@ void Simulation::validate_and_place() {
     hold_count_[*id] = 1;
   }
   for (Robot& r : robots_) {
-    const auto& comp = classes_[r.profile_class].component;
+    const auto& comp = classes()[r.profile_class].component;
     if (r.at != kNoNode) {
       // A start from which the robot can go nowhere and come back is unusable.
       const int c = comp[r.at];
@@ -182,7 +149,7 @@ void Simulation::validate_and_place() {
 }
 
 void Simulation::assign_task(Robot& r, double t) {
-  const auto& comp = classes_[r.profile_class].component;
+  const auto& comp = classes()[r.profile_class].component;
   const int home = comp[r.at];
   std::vector<NodeId> candidates;
   for (NodeId v = 0; v < m_.node_count(); ++v) {
@@ -192,16 +159,17 @@ void Simulation::assign_task(Robot& r, double t) {
   if (r.goal != kNoNode && goal_of_[r.goal] == static_cast<RobotId>(&r - robots_.data()))
     goal_of_[r.goal] = kNoRobot;
   r.goal = kNoNode;
+  const auto id = static_cast<RobotId>(&r - robots_.data());
+  coord_->update_at_node(id, r.at, t);
+  coord_->clear_goal(id);
   if (candidates.empty()) return;  // retried at the next planning instance
   r.goal = candidates[rng_.below(candidates.size())];
-  goal_of_[r.goal] = static_cast<RobotId>(&r - robots_.data());
-  routing::SearchOptions so;
-  so.permissions = &classes_[r.profile_class].permissions;
-  r.optimal = search_.shortest(r.at, r.goal, so)->length;
+  goal_of_[r.goal] = id;
+  coord_->set_goal(id, r.goal, t);
+  r.optimal = coord_->state(id).optimal_length;
   r.task_start = r.at;
   r.task_t = t;
   r.executed = 0.0;
-  r.planned = false;
   trace_.task(t, rname(r), nname(r.goal), nname(r.at), r.optimal);
 }
 
@@ -310,123 +278,33 @@ void Simulation::arrive(Robot& r, double t) {
   }
 }
 
-std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) {
-  std::string s;
-  if (!plan.critical.empty()) {
-    s += R"(,"critical":[)";
-    for (std::size_t i = 0; i < plan.critical.size(); ++i)
-      append_item(s, i, detail::json_string(nname(plan.critical[i])));
-    s += "]";
-  }
-  // Only the robots whose fragment changed since the last plan event: the viewer carries the
-  // others over. This keeps hour-long traces small.
-  std::string frag;
-  for (Robot& r : robots_) {
-    const std::vector<NodeId>& p = r.path;
-    if (p == r.last_traced_path) continue;
-    r.last_traced_path = p;
-    append_item(frag, frag.empty() ? 0 : 1, detail::json_string(rname(r)));
-    frag += ":[";
-    for (std::size_t i = 0; i < p.size(); ++i)
-      append_item(frag, i, detail::json_string(nname(p[i])));
-    frag += "]";
-  }
-  if (!frag.empty()) {
-    s += R"(,"fragments":{)";
-    s += frag;
-    s += "}";
-  }
-  if (!plan.deadlocks.empty()) {
-    s += R"(,"deadlocks":[)";
-    for (std::size_t i = 0; i < plan.deadlocks.size(); ++i) {
-      const auto& d = plan.deadlocks[i];
-      s += fmt::format(R"({}{{"kind":{},"resolution":{},"robots":[)", i ? "," : "",
-                       detail::json_string(d.kind),
-                       detail::json_string(d.resolution.empty() ? "none" : d.resolution));
-      for (std::size_t j = 0; j < d.robots.size(); ++j)
-        append_item(s, j, detail::json_string(rname(robots_[d.robots[j]])));
-      s += "]}";
-    }
-    s += "]";
-  }
-  if (!plan.deferrals.empty()) {
-    s += R"(,"deferrals":{)";
-    for (std::size_t i = 0; i < plan.deferrals.size(); ++i)
-      s += fmt::format("{}{}:{}", i ? "," : "",
-                       detail::json_string(rname(robots_[plan.deferrals[i].first])),
-                       detail::json_string(nname(plan.deferrals[i].second)));
-    s += "}";
-  }
-  if (!plan.prioritised.empty()) {
-    s += R"(,"prioritised":[)";
-    for (std::size_t i = 0; i < plan.prioritised.size(); ++i)
-      append_item(s, i, detail::json_string(rname(robots_[plan.prioritised[i]])));
-    s += "]";
-  }
-  if (cfg_.trace_timing) s += fmt::format(R"(,"wall_us":{})", std::llround(wall_us));
-  return s;
-}
-
 void Simulation::plan_instance(double t) {
   for (Robot& r : robots_) {
     if (r.goal == kNoNode && !r.moving()) assign_task(r, t);
   }
-  views_.resize(robots_.size());
   for (std::size_t i = 0; i < robots_.size(); ++i) {
-    Robot& r = robots_[i];
-    planning::RobotView& v = views_[i];
-    v.id = static_cast<RobotId>(i);
-    v.name = &r.spec->name;
-    v.profile = &r.spec->profile;
-    v.permissions = &classes_[r.profile_class].permissions;
-    v.at = r.at;
-    v.leaving = r.leaving;
-    if (r.moving()) {
-      const double frac = (r.arrive_t - t) / std::max(1e-12, r.arrive_t - r.depart_t);
-      v.remaining_time = r.arrive_t - t;
-      v.remaining_length = frac * m_.edge(r.edge).length;
-    } else {
-      v.remaining_time = v.remaining_length = 0.0;
-    }
-    v.goal = r.goal;
-    v.task_start_time = r.task_t;
-    v.optimal_length = r.optimal;
-    v.planned_for_task = r.planned;
-    v.idle_since = r.idle ? r.idle_since : t;
+    const Robot& r = robots_[i];
+    const auto id = static_cast<RobotId>(i);
+    if (r.moving())
+      coord_->update_on_edge(id, {r.edge, r.depart_t, r.arrive_t, m_.edge(r.edge).length});
+    else
+      coord_->update_at_node(id, r.at, t);
   }
-  planning::PlanningContext ctx{&m_, t, views_};
-  const auto t0 = std::chrono::steady_clock::now();
-  planning::Plan plan = planner_->plan(ctx);
-  const double wall_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  planning::Plan plan = coord_->plan(t);
+  const double wall_us = coord_->last_plan_wall_us();
   plan_us_.push_back(wall_us);
   ++met_.plan_calls;
-  if (plan.paths.size() != robots_.size())
-    throw std::logic_error(fmt::format("planner '{}' returned {} paths for {} robots",
-                                       planner_->name(), plan.paths.size(), robots_.size()));
+  if (trace_.enabled()) {
+    std::string fields = coord_->trace_fields(plan);
+    if (cfg_.trace_timing) fields += fmt::format(R"(,"wall_us":{})", std::llround(wall_us));
+    trace_.plan(t, fields);
+  }
   for (std::size_t i = 0; i < robots_.size(); ++i) {
-    Robot& r = robots_[i];
-    std::vector<NodeId>& p = plan.paths[i];
-    if (p.size() < 2) p.clear();
-    if (!p.empty() && p.front() != r.at)
-      throw std::logic_error(
-          fmt::format("planner '{}' gave robot '{}' a path that starts at '{}', "
-                      "not at '{}'",
-                      planner_->name(), rname(r), nname(p.front()), nname(r.at)));
-    for (std::size_t k = 1; k < p.size(); ++k) {
-      auto e = m_.find_edge(p[k - 1], p[k]);
-      if (!e || !classes_[r.profile_class].permissions.allows(*e))
-        throw std::logic_error(fmt::format("planner '{}' gave robot '{}' the non-edge {} -> {}",
-                                           planner_->name(), rname(r), nname(p[k - 1]),
-                                           nname(p[k])));
-    }
-    r.path = std::move(p);
-    r.pos = 0;
-    if (!r.path.empty()) r.planned = true;
+    robots_[i].path = std::move(plan.paths[i]);
+    robots_[i].pos = 0;
   }
   met_.deadlocks_detected += static_cast<int>(plan.deadlocks.size());
   for (const auto& d : plan.deadlocks) met_.deadlocks_resolved += d.resolution.empty() ? 0 : 1;
-  if (trace_.enabled()) trace_.plan(t, plan_fields(plan, wall_us));
   any_idle_ = false;
   for (Robot& r : robots_) {
     if (!r.moving()) try_depart(r, t);
@@ -438,7 +316,7 @@ SimulationResult Simulation::run() {
   validate_and_place();
   // The trace's map: edges that at least one robot may use.
   std::vector<char> edge_in_trace(m_.edge_count(), 0);
-  for (const ProfileClass& pc : classes_) {
+  for (const ProfileClass& pc : classes()) {
     for (EdgeId e = 0; e < m_.edge_count(); ++e) edge_in_trace[e] |= pc.permissions.allows(e);
   }
   std::vector<NodeId> starts;
