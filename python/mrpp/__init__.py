@@ -9,11 +9,13 @@ The library behind the ``mrpp`` command, for notebooks and Python/ROS coordinato
 
 Maps: :func:`load_map`, :func:`default_map`, :func:`generate_polytunnel` give a :class:`Map`.
 Runs: :func:`planners`, :func:`simulate`, :func:`experiment`, :func:`to_dataframe`.
+Your own loop or a real fleet: :class:`Coordinator` (``update``, ``set_goal``, ``plan``).
 Errors: every bad input raises a subclass of :class:`Error` with the CLI's one-line message.
 See docs/python.md.
 """
 
 from . import _core
+from ._coordinator import Coordinator, Deadlock, Plan, RobotState
 from ._maps import Edge, Map, Node, Route, default_map, generate_polytunnel, load_map
 from ._runs import PlannerInfo, PlannerParam, experiment, planners, simulate, to_dataframe
 
@@ -32,14 +34,18 @@ FileError.__doc__ = "A file that cannot be read or written (missing, unreadable,
 
 __all__ = [
     "ConfigError",
+    "Coordinator",
+    "Deadlock",
     "Edge",
     "Error",
     "FileError",
     "Map",
     "MapError",
     "Node",
+    "Plan",
     "PlannerInfo",
     "PlannerParam",
+    "RobotState",
     "Route",
     "UnknownNameError",
     "default_map",

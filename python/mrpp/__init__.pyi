@@ -132,3 +132,64 @@ def experiment(
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> list[dict[str, Any]]: ...
 def to_dataframe(trials: Iterable[Mapping[str, Any]]) -> Any: ...
+
+# The step API.
+_RobotRef = Union[str, int]
+
+class Deadlock(NamedTuple):
+    kind: str
+    robots: tuple[str, ...]
+    resolution: Optional[str]
+
+class Plan(NamedTuple):
+    time: float
+    released: dict[str, list[str]]
+    critical: list[str]
+    deadlocks: list[Deadlock]
+    deferrals: dict[str, str]
+    prioritised: list[str]
+    trace_fields: str
+
+class RobotState(NamedTuple):
+    name: str
+    at: Optional[str]
+    leaving: Optional[str]
+    goal: Optional[str]
+    task_start_time: float
+    optimal_length: float
+    planned_for_task: bool
+    waiting_since: Optional[float]
+    arrival: Optional[float]
+
+class Coordinator:
+    def __init__(
+        self,
+        map: Union[Map, _Path, None] = None,
+        planner: str = "fragment-space-time",
+        *,
+        robots: Optional[int] = None,
+        fleet: Optional[_FleetSpec] = None,
+        speed: float = 0.8,
+        width: float = 0.0,
+        params: Optional[Mapping[str, Any]] = None,
+    ) -> None: ...
+    @property
+    def map(self) -> Map: ...
+    @property
+    def planner(self) -> str: ...
+    @property
+    def robots(self) -> tuple[str, ...]: ...
+    def update(
+        self,
+        robot: _RobotRef,
+        *,
+        at_node: Optional[str] = None,
+        on_edge: Optional[Sequence[str]] = None,
+        time: float,
+        remaining: Optional[float] = None,
+        remaining_length: Optional[float] = None,
+    ) -> None: ...
+    def set_goal(self, robot: _RobotRef, node: Optional[str], time: float) -> None: ...
+    def clear_goal(self, robot: _RobotRef) -> None: ...
+    def plan(self, time: float) -> Plan: ...
+    def state(self, robot: _RobotRef) -> RobotState: ...

@@ -16,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -35,6 +36,7 @@
 #include "mrpp/metrics/metrics.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/route_search.hpp"
+#include "mrpp/sim/coordinator.hpp"
 #include "mrpp/sim/simulator.hpp"
 
 namespace py = pybind11;
@@ -302,6 +304,106 @@ py::tuple simulate(const MapHandle& map, const std::string& planner, const Fleet
   return py::make_tuple(metrics, py::bytes(std::move(trace).str()));
 }
 
+// ---- the step API ----------------------------------------------------------------------------
+
+/// A sim::Coordinator addressed by names. Every call runs under the handle's mutex with the GIL
+/// released (never waiting for the mutex while holding the GIL), so threads may share one.
+class CoordinatorHandle {
+ public:
+  CoordinatorHandle(std::shared_ptr<MapHandle> map, const std::string& planner,
+                    const FleetChoice& fleet, const std::map<std::string, std::string>& params)
+      : map_(std::move(map)), coord_(map_->map, make_fleet(fleet), planner, params) {}
+
+  std::vector<std::string> robots() const {
+    std::vector<std::string> out;
+    for (const auto& r : coord_.fleet()) out.push_back(r.name);
+    return out;
+  }
+  std::string planner() const { return std::string(coord_.planner().name()); }
+
+  void update_at_node(const std::string& robot, const std::string& node, double time) {
+    locked([&] { coord_.update_at_node(coord_.robot_id(robot), m().node_id(node), time); });
+  }
+  void update_on_edge(const std::string& robot, const std::string& from, const std::string& to,
+                      double time, std::optional<double> remaining,
+                      std::optional<double> remaining_length) {
+    locked([&] {
+      const RobotId r = coord_.robot_id(robot);
+      const auto e = m().find_edge(m().node_id(from), m().node_id(to));
+      if (!e)
+        throw UnknownNameError(fmt::format("robot '{}': map '{}' has no edge '{}' -> '{}'", robot,
+                                           m().name(), from, to));
+      coord_.update_on_edge(r, *e, time, remaining, remaining_length);
+    });
+  }
+  void set_goal(const std::string& robot, const std::string& node, double time) {
+    locked([&] { coord_.set_goal(coord_.robot_id(robot), m().node_id(node), time); });
+  }
+  void clear_goal(const std::string& robot) {
+    locked([&] { coord_.clear_goal(coord_.robot_id(robot)); });
+  }
+
+  /// (released {robot: [node, ...]}, critical, [(kind, robots, resolution)], deferrals
+  /// {robot: node}, prioritised, the plan event's trace fields).
+  py::tuple plan(double time) {
+    planning::Plan plan;
+    std::string fields;
+    locked([&] {
+      plan = coord_.plan(time);
+      fields = coord_.trace_fields(plan);
+    });
+    const auto& fleet = coord_.fleet();
+    auto node_names = [&](const std::vector<NodeId>& nodes) {
+      py::list out;
+      for (NodeId n : nodes) out.append(py::str(m().node(n).name));
+      return out;
+    };
+    auto robot_names = [&](const std::vector<RobotId>& ids) {
+      py::list out;
+      for (RobotId r : ids) out.append(py::str(fleet.at(r).name));
+      return out;
+    };
+    py::dict released;
+    for (std::size_t i = 0; i < plan.paths.size(); ++i)
+      released[py::str(fleet[i].name)] = node_names(plan.paths[i]);
+    py::list deadlocks;
+    for (const auto& d : plan.deadlocks)
+      deadlocks.append(py::make_tuple(d.kind, robot_names(d.robots), d.resolution));
+    py::dict deferrals;
+    for (const auto& [r, n] : plan.deferrals)
+      deferrals[py::str(fleet.at(r).name)] = py::str(m().node(n).name);
+    return py::make_tuple(released, node_names(plan.critical), deadlocks, deferrals,
+                          robot_names(plan.prioritised), fields);
+  }
+
+  /// (at, leaving or None, goal or None, task_start_time, optimal_length, planned_for_task,
+  ///  waiting_since or None, arrival or None)
+  py::tuple state(const std::string& robot) {
+    sim::RobotState s;
+    locked([&] { s = coord_.state(coord_.robot_id(robot)); });
+    auto name = [&](NodeId n) -> py::object {
+      if (n == kNoNode) return py::none();
+      return py::str(m().node(n).name);
+    };
+    return py::make_tuple(name(s.at), name(s.leaving), name(s.goal), s.task_start_time,
+                          s.optimal_length, s.planned_for_task, s.idle_since,
+                          s.moving() ? py::object(py::float_(s.progress.arrival)) : py::none());
+  }
+
+ private:
+  const map::Map& m() const { return *map_->map; }
+  template <typename F>
+  void locked(F&& f) {
+    py::gil_scoped_release unlocked;
+    std::lock_guard<std::mutex> guard(mutex_);
+    f();
+  }
+
+  std::shared_ptr<MapHandle> map_;
+  std::mutex mutex_;
+  sim::Coordinator coord_;
+};
+
 // ---- experiments -----------------------------------------------------------------------------
 
 /// The trials as a JSON array of the per-trial objects (`mrpp trial` files), in grid order.
@@ -443,6 +545,22 @@ PYBIND11_MODULE(_core, m) {
   m.def("simulate", &mp::simulate, py::arg("map"), py::arg("planner"), py::arg("fleet"),
         py::arg("duration"), py::arg("seed"), py::arg("replan_interval"), py::arg("params"),
         py::arg("want_trace"), py::arg("trace_timing"));
+  py::class_<CoordinatorHandle>(m, "Coordinator", "The step API's core (sim::Coordinator).")
+      .def(py::init<std::shared_ptr<MapHandle>, const std::string&, const FleetChoice&,
+                    const std::map<std::string, std::string>&>(),
+           py::arg("map"), py::arg("planner"), py::arg("fleet"), py::arg("params"))
+      .def("robots", &CoordinatorHandle::robots)
+      .def("planner", &CoordinatorHandle::planner)
+      .def("update_at_node", &CoordinatorHandle::update_at_node, py::arg("robot"), py::arg("node"),
+           py::arg("time"))
+      .def("update_on_edge", &CoordinatorHandle::update_on_edge, py::arg("robot"),
+           py::arg("from_node"), py::arg("to_node"), py::arg("time"), py::arg("remaining"),
+           py::arg("remaining_length"))
+      .def("set_goal", &CoordinatorHandle::set_goal, py::arg("robot"), py::arg("node"),
+           py::arg("time"))
+      .def("clear_goal", &CoordinatorHandle::clear_goal, py::arg("robot"))
+      .def("plan", &CoordinatorHandle::plan, py::arg("time"))
+      .def("state", &CoordinatorHandle::state, py::arg("robot"));
   m.def("experiment", &mp::experiment, py::arg("map"), py::arg("planners"), py::arg("robots"),
         py::arg("seeds"), py::arg("duration"), py::arg("speed"), py::arg("jobs"),
         py::arg("progress"));

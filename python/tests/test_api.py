@@ -93,6 +93,9 @@ def test_stub_classes_have_the_module_s_members():
                 assert issubclass(cls, getattr(mrpp, b, Exception)), node.name
             continue
         members = {s.name: s for s in node.body if isinstance(s, ast.FunctionDef)}
+        if "__init__" in members:
+            same_signature(stub_signature(members.pop("__init__"))[1:],
+                           runtime_signature(cls.__init__, skip_self=True))
         runtime = {n for n in dir(cls) if not n.startswith("_")}
         assert set(members) == runtime, node.name
         for name, fn in members.items():
