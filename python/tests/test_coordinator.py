@@ -23,8 +23,8 @@ def replay(trace: bytes, farm: mrpp.Map, planner: str) -> int:
     lines = trace.splitlines()
     header = json.loads(lines[0])
     robots = header["robots"]
-    coord = mrpp.Coordinator(farm, planner, robots=len(robots))
-    assert coord.robots == tuple(r["name"] for r in robots)
+    fleet = [{k: r[k] for k in ("name", "speed", "width", "type", "attributes")} for r in robots]
+    coord = mrpp.Coordinator(farm, planner, fleet=fleet)
     for r in robots:
         coord.update(r["name"], at_node=r["start"], time=0)
     released = {r["name"]: [] for r in robots}  # carried forward, as the viewer does
@@ -64,7 +64,7 @@ def replay(trace: bytes, farm: mrpp.Map, planner: str) -> int:
 def test_a_simulation_replayed_through_the_step_api_plans_as_mrpp_simulate(
         tmp_path, where, planner):
     trace_file = tmp_path / "run.jsonl"
-    args = ["simulate", "--planner", planner, "--robots", 10, "--duration", 300, "--seed", 1,
+    args = ["simulate", "--planner", planner, "--robots", 10, "--duration", 3600, "--seed", 1,
             "--trace", trace_file]
     if where == "clockhouse":
         args += ["--map", CLOCKHOUSE]
@@ -73,7 +73,24 @@ def test_a_simulation_replayed_through_the_step_api_plans_as_mrpp_simulate(
     farm = mrpp.load_map(CLOCKHOUSE) if where == "clockhouse" else mrpp.default_map()
     plans = replay(trace, farm, planner)
     assert plans == json.loads(trace.splitlines()[-1])["plan_calls"]
-    assert plans > 100
+    assert plans > 3000
+
+
+@pytest.mark.parametrize("planner", ["fragment-space-time", "pbs", "pp-task-start"])
+def test_a_mixed_fleet_replays_too(tmp_path, planner):
+    fleet = tmp_path / "fleet.yaml"
+    fleet.write_text("""
+- {name: slow0, speed: 0.5, type: tractor}
+- {name: slow1, speed: 0.5, type: tractor}
+- {name: fast0, speed: 1.2}
+- {name: fast1, speed: 1.2}
+- {name: picker, speed: 0.8, attributes: [small]}
+- {name: plain}
+""")
+    trace_file = tmp_path / "run.jsonl"
+    cli("simulate", "--planner", planner, "--fleet", fleet, "--map", CLOCKHOUSE,
+        "--duration", 300, "--seed", 3, "--trace", trace_file)
+    assert replay(trace_file.read_bytes(), mrpp.load_map(CLOCKHOUSE), planner) > 100
 
 
 def test_replay_catches_a_different_run(tmp_path):
