@@ -15,7 +15,7 @@ def code_blocks():
 
 def test_the_worked_example_runs_and_draws_its_figure(tmp_path):
     blocks = code_blocks()
-    assert len(blocks) == 3
+    assert len(blocks) == 4
     # Run where the relative data/ path resolves, writing only into tmp_path.
     (tmp_path / "data").symlink_to(SOURCE_DIR / "data")
     (tmp_path / "example.py").write_text("\n".join(blocks))
@@ -34,3 +34,5 @@ def test_the_worked_example_runs_and_draws_its_figure(tmp_path):
     assert re.fullmatch(r"\d+ nodes, [0-9.]+ m, [0-9.]+ s", lines[2])
     assert re.fullmatch(r"\(\d+, 2\) \(\d+, 2\)", lines[3])
     assert "fragment-space-time" in r.stdout and "pp-name" in r.stdout
+    # The step API's toy executor brings every robot to its goal.
+    assert re.fullmatch(r"3 of 3 robots at their goals by t = \d+ s after \d+ plans", lines[-1])
