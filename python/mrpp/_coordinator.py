@@ -163,9 +163,12 @@ class Coordinator:
                 raise _core.ConfigError("remaining and remaining_length go with on_edge only")
             self._core.update_at_node(name, _text(at_node, "at_node"), t)
             return
-        if isinstance(on_edge, str) or len(on_edge) != 2:
-            raise TypeError("on_edge must be a pair of node names (a, b)")
-        a, b = on_edge
+        try:
+            if isinstance(on_edge, str):
+                raise TypeError
+            a, b = on_edge
+        except (TypeError, ValueError):
+            raise TypeError("on_edge must be a pair of node names (a, b)") from None
         self._core.update_on_edge(
             name,
             _text(a, "on_edge node"),

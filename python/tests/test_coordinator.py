@@ -220,8 +220,9 @@ def test_bad_configurations_are_the_simulator_s(corridor):
         mrpp.Coordinator(corridor, fleet=[{"name": "x", "start": "zz"}])
     with pytest.raises(mrpp.ConfigError):
         mrpp.Coordinator(corridor, "pp-name", robots=1, params={"no_such": 1})
-    with pytest.raises(TypeError):
-        mrpp.Coordinator(corridor, robots=1).update("r0", on_edge="a1", time=0)
+    for bad_edge in ("a1", ("a1",), 7):
+        with pytest.raises(TypeError, match=r"^on_edge must be a pair of node names \(a, b\)$"):
+            mrpp.Coordinator(corridor, robots=1).update("r0", on_edge=bad_edge, time=0)
     with pytest.raises(TypeError):
         mrpp.Coordinator(corridor, robots=1).update("r0", at_node="a1", time="now")
 
