@@ -19,6 +19,7 @@ namespace mrpp::sim {
 namespace {
 
 constexpr double kStuckAtEndS = 300.0;
+constexpr double kNotSo = -1.0;
 
 // Appends `item` to a JSON list under construction, with a comma before all but the first.
 // (Not `s += (i ? "," : "") + item`: GCC 12 warns falsely about that with -Wrestrict.)
@@ -44,8 +45,16 @@ struct Robot {
   double idle_since = 0.0;
   int tasks = 0;
   std::vector<NodeId> last_traced_path;
+  // Execution noise: when it should have arrived by the plan's times, and until when it stands
+  // for service or broken (kNotSo: it does not; infinity: broken for good).
+  double nominal_arrive_t = 0.0;
+  double dwell_until = kNotSo, broken_until = kNotSo;
+  bool breakdown_pending = false;  // broke down on an edge: stops on reaching its node
+  double late_wait_since = kNotSo;
+  NodeId hop_from = kNoNode, hop_goal = kNoNode, hop = kNoNode;  // next node of the direct route
 
   bool moving() const { return leaving != kNoNode; }
+  bool immobile() const { return dwell_until != kNotSo || broken_until != kNotSo; }
 };
 
 struct ProfileClass {
@@ -56,7 +65,12 @@ struct ProfileClass {
 class Simulation {
  public:
   explicit Simulation(const SimulationConfig& c)
-      : cfg_(c), m_(*c.map), rng_(c.seed), trace_(c.trace), search_(m_) {}
+      : cfg_(c),
+        m_(*c.map),
+        rng_(c.seed),
+        trace_(c.trace),
+        search_(m_),
+        noise_(c.noise, c.seed, c.fleet.size()) {}
 
   SimulationResult run();
 
@@ -73,6 +87,14 @@ class Simulation {
   const std::string& nname(NodeId n) const { return m_.node(n).name; }
   RobotId other_holder(NodeId n, const Robot& self) const;
   RobotId other_on_edge(EdgeId e, const Robot& self) const;
+  // Execution noise (src/sim/noise.cpp draws it; these apply it).
+  double next_noise_event() const;
+  void apply_noise_events(double t);
+  void break_down(Robot& r, double t);
+  bool late(const Robot& o, double t) const;
+  void note_wait(Robot& r, double t, RobotId blocker);
+  RobotId late_blocker(Robot& r, double t);
+  std::string noise_header() const;
 
   const SimulationConfig& cfg_;
   const map::Map& m_;
@@ -94,6 +116,8 @@ class Simulation {
   double waiting_total_ = 0.0;
   std::vector<planning::RobotView> views_;
   bool any_idle_ = false;
+  detail::NoiseModel noise_;
+  NoiseMetrics noise_met_;
 };
 
 void Simulation::validate_and_place() {
@@ -103,6 +127,7 @@ void Simulation::validate_and_place() {
     throw ConfigError(
         fmt::format("duration must be a positive number of seconds, got {}", cfg_.duration));
   if (!(cfg_.replan_interval > 0.0)) throw ConfigError("replan interval must be positive");
+  validate_noise(cfg_.noise);
   if (cfg_.fleet.size() * 2 > n_nodes)
     throw ConfigError(fmt::format(
         "{} robots do not fit map '{}' with {} nodes: every robot needs a node to stand on and a "
@@ -138,6 +163,13 @@ void Simulation::validate_and_place() {
     robots_[i].profile_class = cls;
   }
 
+  for (const auto& [name, when] : cfg_.noise.fail_at) {
+    const auto it = std::find_if(cfg_.fleet.begin(), cfg_.fleet.end(),
+                                 [&](const RobotSpec& f) { return f.name == name; });
+    if (it == cfg_.fleet.end())
+      throw UnknownNameError(fmt::format("scripted failure of robot '{}': no such robot", name));
+    noise_.schedule_failure(static_cast<std::size_t>(it - cfg_.fleet.begin()), when);
+  }
   hold_count_.assign(n_nodes, 0);
   edge_occ_.assign(m_.edge_count(), 0);
   goal_of_.assign(n_nodes, kNoRobot);
@@ -238,7 +270,8 @@ void Simulation::clear_idle(Robot& r, double t) {
 
 void Simulation::try_depart(Robot& r, double t) {
   const bool has_goal = r.goal != kNoNode && r.goal != r.at;
-  if (r.pos + 1 >= r.path.size()) {
+  if (r.immobile() || r.pos + 1 >= r.path.size()) {
+    note_wait(r, t, r.immobile() ? kNoRobot : late_blocker(r, t));
     if (has_goal) mark_idle(r, t);
     return;
   }
@@ -251,12 +284,16 @@ void Simulation::try_depart(Robot& r, double t) {
     return kNoEdge;
   };
   const EdgeId busy = crossing_busy();
-  // The executor's one safety rule: wait at the node while a crossing edge is in use (robots
-  // passing through each other, as Naive does, are the only exception).
-  if (interlock_ && busy != kNoEdge) {
+  // The executor's safety rules: depart onto a node only when no other robot holds it, and wait
+  // at the node while a crossing edge is in use (robots passing through each other, as Naive
+  // does, are the only exception). On time, a correct planner never meets the first; when a robot
+  // is late it does, and the robot behind waits until the next planning instance.
+  if (interlock_ && (busy != kNoEdge || hold_count_[next] > 0)) {
+    note_wait(r, t, busy != kNoEdge ? other_on_edge(busy, r) : other_holder(next, r));
     mark_idle(r, t);
     return;
   }
+  note_wait(r, t, kNoRobot);
   // Collisions are counted, never prevented: for every planner but Naive one is a planner bug.
   const RobotId on_same = other_on_edge(e, r);
   const RobotId on_reverse =
@@ -286,7 +323,18 @@ void Simulation::try_depart(Robot& r, double t) {
   ++hold_count_[next];
   ++edge_occ_[e];
   r.depart_t = t;
-  r.arrive_t = t + routing::traversal_time(m_.edge(e), r.spec->profile.speed);
+  const double nominal = routing::traversal_time(m_.edge(e), r.spec->profile.speed);
+  const RobotId id = static_cast<RobotId>(&r - robots_.data());
+  const detail::NoiseModel::Traversal go = noise_.traversal(id, nominal);
+  r.nominal_arrive_t = t + nominal;
+  r.arrive_t = t + go.time;
+  if (go.time > nominal) {
+    ++noise_met_.delays;
+    noise_met_.delay_time_s +=
+        std::min(r.arrive_t, cfg_.duration) - std::min(r.nominal_arrive_t, cfg_.duration);
+    const char* cause = go.delayed ? (go.speed_factor < 1.0 ? "delay+speed" : "delay") : "speed";
+    trace_.delay(t, rname(r), nname(r.leaving), nname(next), nominal, go.time, cause);
+  }
   ++r.pos;
   arrivals_.emplace(r.arrive_t, static_cast<RobotId>(&r - robots_.data()));
   met_.sim_events += 1;
@@ -306,8 +354,123 @@ void Simulation::arrive(Robot& r, double t) {
     ++r.tasks;
     r.path.clear();
     r.pos = 0;
-    assign_task(r, t);
+    if (const double d = noise_.dwell(static_cast<RobotId>(&r - robots_.data())); d > 0.0) {
+      // Service at the goal: the next task comes when it is done (apply_noise_events).
+      goal_of_[r.goal] = kNoRobot;
+      r.goal = kNoNode;
+      r.dwell_until = t + d;
+      ++noise_met_.dwells;
+      noise_met_.dwell_time_s += std::min(r.dwell_until, cfg_.duration) - t;
+      trace_.dwell(t, rname(r), nname(r.at), r.dwell_until);
+    } else {
+      assign_task(r, t);
+    }
   }
+  if (r.breakdown_pending) break_down(r, t);
+}
+
+double Simulation::next_noise_event() const {
+  if (!noise_.enabled()) return INFINITY;
+  double next = INFINITY;
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const Robot& r = robots_[i];
+    if (r.dwell_until != kNotSo) next = std::min(next, r.dwell_until);
+    if (r.broken_until != kNotSo) {
+      next = std::min(next, r.broken_until);
+    } else if (!r.breakdown_pending) {
+      next = std::min(next, noise_.next_breakdown(i));
+    }
+  }
+  return next;
+}
+
+void Simulation::apply_noise_events(double t) {
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    Robot& r = robots_[i];
+    if (r.broken_until != kNotSo && r.broken_until <= t) {
+      r.broken_until = kNotSo;
+      trace_.repair(t, rname(r), nname(r.at));
+      noise_.repaired(i, t);
+    }
+    if (r.dwell_until != kNotSo && r.dwell_until <= t) r.dwell_until = kNotSo;  // task: next plan
+    if (r.broken_until == kNotSo && !r.breakdown_pending && noise_.next_breakdown(i) <= t) {
+      if (r.moving()) {
+        r.breakdown_pending = true;
+      } else {
+        break_down(r, t);
+      }
+    }
+  }
+}
+
+// The robot stops where it stands: its open task is lost, it gets no new one until repaired, and
+// the planners see it as a parked robot (no goal) to route around.
+void Simulation::break_down(Robot& r, double t) {
+  const std::size_t id = static_cast<std::size_t>(&r - robots_.data());
+  r.breakdown_pending = false;
+  note_wait(r, t, kNoRobot);
+  clear_idle(r, t);
+  if (r.dwell_until != kNotSo) {
+    noise_met_.dwell_time_s -= std::min(r.dwell_until, cfg_.duration) - t;
+    r.dwell_until = kNotSo;
+  }
+  std::string lost;
+  if (r.goal != kNoNode) {
+    lost = nname(r.goal);
+    ++noise_met_.tasks_lost;
+    goal_of_[r.goal] = kNoRobot;
+    r.goal = kNoNode;
+  }
+  r.path.clear();
+  r.pos = 0;
+  r.broken_until = noise_.break_down(id, t);
+  ++noise_met_.breakdowns;
+  const bool permanent = !std::isfinite(r.broken_until);
+  if (permanent) ++noise_met_.permanent_failures;
+  noise_met_.repair_time_s += std::min(r.broken_until, cfg_.duration) - t;
+  trace_.breakdown(t, rname(r), nname(r.at), permanent ? -1.0 : r.broken_until, lost);
+}
+
+bool Simulation::late(const Robot& o, double t) const {
+  return (o.moving() && t > o.nominal_arrive_t) || o.immobile();
+}
+
+void Simulation::note_wait(Robot& r, double t, RobotId blocker) {
+  if (blocker != kNoRobot && late(robots_[blocker], t)) {
+    if (r.late_wait_since == kNotSo) r.late_wait_since = t;
+  } else if (r.late_wait_since != kNotSo) {
+    noise_met_.late_wait_s += t - r.late_wait_since;
+    r.late_wait_since = kNotSo;
+  }
+}
+
+// The late robot, if any, that stands on the next node of `r`'s direct (empty-map) route: a
+// robot the planner holds back for it waits because another is late. Waits further down a chain
+// (behind a robot that waits for a late one) are not counted.
+RobotId Simulation::late_blocker(Robot& r, double t) {
+  if (!noise_.enabled() || r.goal == kNoNode || r.goal == r.at) return kNoRobot;
+  if (r.hop_from != r.at || r.hop_goal != r.goal) {
+    routing::SearchOptions so;
+    so.permissions = &classes_[r.profile_class].permissions;
+    const auto route = search_.shortest(r.at, r.goal, so);
+    r.hop = route && route->nodes.size() > 1 ? route->nodes[1] : kNoNode;
+    r.hop_from = r.at;
+    r.hop_goal = r.goal;
+  }
+  if (r.hop == kNoNode || hold_count_[r.hop] == 0) return kNoRobot;
+  const RobotId o = other_holder(r.hop, r);
+  return o != kNoRobot && late(robots_[o], t) ? o : kNoRobot;
+}
+
+std::string Simulation::noise_header() const {
+  if (!noise_.enabled()) return {};
+  const NoiseConfig& n = cfg_.noise;
+  return fmt::format(
+      R"(,"noise":{{"delay_p":{},"delay_factor":{},"delay_pause_s":{},"speed_noise":{},)"
+      R"("dwell_s":{},"dwell_random_s":{},"breakdown_rate":{},"repair_mean_s":{},)"
+      R"("permanent_share":{}}})",
+      n.delay_p, n.delay_factor, n.delay_pause_s, n.speed_noise, n.dwell_s, n.dwell_random_s,
+      n.breakdown_rate, n.repair_mean_s, n.permanent_share);
 }
 
 std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) {
@@ -369,7 +532,7 @@ std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) 
 
 void Simulation::plan_instance(double t) {
   for (Robot& r : robots_) {
-    if (r.goal == kNoNode && !r.moving()) assign_task(r, t);
+    if (r.goal == kNoNode && !r.moving() && !r.immobile()) assign_task(r, t);
   }
   views_.resize(robots_.size());
   for (std::size_t i = 0; i < robots_.size(); ++i) {
@@ -382,8 +545,10 @@ void Simulation::plan_instance(double t) {
     v.at = r.at;
     v.leaving = r.leaving;
     if (r.moving()) {
-      const double frac = (r.arrive_t - t) / std::max(1e-12, r.arrive_t - r.depart_t);
-      v.remaining_time = r.arrive_t - t;
+      // The planner is told the plan's (nominal) times: a late robot is not announced.
+      const double left = std::max(0.0, r.nominal_arrive_t - t);
+      const double frac = left / std::max(1e-12, r.nominal_arrive_t - r.depart_t);
+      v.remaining_time = left;
       v.remaining_length = frac * m_.edge(r.edge).length;
     } else {
       v.remaining_time = v.remaining_length = 0.0;
@@ -443,27 +608,31 @@ SimulationResult Simulation::run() {
   }
   std::vector<NodeId> starts;
   for (const Robot& r : robots_) starts.push_back(r.at);
-  trace_.header(m_, edge_in_trace, planner_->name(), cfg_.seed, cfg_.duration, cfg_.fleet, starts);
+  trace_.header(m_, edge_in_trace, planner_->name(), cfg_.seed, cfg_.duration, cfg_.fleet, starts,
+                noise_header());
 
   for (Robot& r : robots_) assign_task(r, 0.0);
   double last_plan = 0.0;
+  if (noise_.enabled()) apply_noise_events(0.0);  // a failure at 0 strikes before anyone moves
   plan_instance(0.0);
   while (true) {
     const double next_arrival = arrivals_.empty() ? INFINITY : arrivals_.top().first;
     const double next_tick = any_idle_ ? last_plan + cfg_.replan_interval : INFINITY;
-    const double t = std::min(next_arrival, next_tick);
+    const double t = std::min({next_arrival, next_tick, next_noise_event()});
     if (!(t <= cfg_.duration)) break;
     while (!arrivals_.empty() && arrivals_.top().first == t) {
       const RobotId id = arrivals_.top().second;
       arrivals_.pop();
       arrive(robots_[id], t);
     }
+    if (noise_.enabled()) apply_noise_events(t);
     plan_instance(t);
     last_plan = t;
   }
   for (Robot& r : robots_) {
     if (r.idle && cfg_.duration - r.idle_since > kStuckAtEndS) ++met_.robots_stuck_at_end;
     clear_idle(r, cfg_.duration);
+    note_wait(r, cfg_.duration, kNoRobot);
   }
 
   met_.duration_s = cfg_.duration;
@@ -473,13 +642,16 @@ SimulationResult Simulation::run() {
   met_.plan_us_max = plan_us_.empty() ? 0.0 : *std::max_element(plan_us_.begin(), plan_us_.end());
   met_.waiting_share = waiting_total_ / (cfg_.duration * static_cast<double>(robots_.size()));
   for (const Robot& r : robots_) met_.tasks_per_robot.push_back(r.tasks);
-  trace_.summary(metrics::summary_json(met_, cfg_.trace_timing).dump());
+  nlohmann::ordered_json summary = metrics::summary_json(met_, cfg_.trace_timing);
+  if (noise_.enabled()) summary["noise"] = noise_json(noise_met_);
+  trace_.summary(summary.dump());
 
   SimulationResult res;
   res.metrics = met_;
   res.planner = std::string(planner_->name());
   res.robots = robots_.size();
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  res.noise = noise_met_;
   return res;
 }
 

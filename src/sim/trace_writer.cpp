@@ -40,7 +40,8 @@ std::string json_string(std::string_view s) {
 
 void TraceWriter::header(const map::Map& m, const std::vector<char>& edge_in_trace,
                          std::string_view planner, std::uint64_t seed, double duration,
-                         const std::vector<RobotSpec>& fleet, const std::vector<NodeId>& starts) {
+                         const std::vector<RobotSpec>& fleet, const std::vector<NodeId>& starts,
+                         const std::string& extra_fields) {
   if (!out_) return;
   std::string s = fmt::format(R"({{"type":"header","format":"mrpp-trace/1","planner":{},"seed":{},)"
                               R"("duration":{},"map":{{"name":{},"nodes":[)",
@@ -77,7 +78,9 @@ void TraceWriter::header(const map::Map& m, const std::vector<char>& edge_in_tra
         i ? "," : "", json_string(r.name), r.profile.speed, r.profile.width,
         json_string(r.profile.type), attributes, json_string(m.node(starts[i]).name));
   }
-  s += "]}\n";
+  s += "]";
+  s += extra_fields;
+  s += "}\n";
   *out_ << s;
 }
 
@@ -131,6 +134,43 @@ void TraceWriter::plan(double t, const std::string& fields) {
 void TraceWriter::summary(const std::string& json_object) {
   if (!out_) return;
   *out_ << json_object << "\n";
+}
+
+void TraceWriter::delay(double t, std::string_view robot, std::string_view from,
+                        std::string_view to, double nominal, double actual,
+                        std::string_view cause) {
+  if (!out_) return;
+  *out_ << fmt::format(
+      R"({{"type":"delay","t":{},"robot":{},"from":{},"to":{},"nominal":{},"actual":{},)"
+      R"("cause":{}}})"
+      "\n",
+      t, json_string(robot), json_string(from), json_string(to), nominal, actual,
+      json_string(cause));
+}
+
+void TraceWriter::dwell(double t, std::string_view robot, std::string_view node, double until) {
+  if (!out_) return;
+  *out_ << fmt::format(R"({{"type":"dwell","t":{},"robot":{},"node":{},"until":{}}})"
+                       "\n",
+                       t, json_string(robot), json_string(node), until);
+}
+
+void TraceWriter::breakdown(double t, std::string_view robot, std::string_view node, double until,
+                            std::string_view lost_goal) {
+  if (!out_) return;
+  const std::string until_field = until < 0.0 ? "" : fmt::format(R"(,"until":{})", until);
+  *out_ << fmt::format(
+      R"({{"type":"breakdown","t":{},"robot":{},"node":{},"permanent":{}{},"task_lost":{}}})"
+      "\n",
+      t, json_string(robot), json_string(node), until < 0.0 ? "true" : "false", until_field,
+      lost_goal.empty() ? std::string("null") : json_string(lost_goal));
+}
+
+void TraceWriter::repair(double t, std::string_view robot, std::string_view node) {
+  if (!out_) return;
+  *out_ << fmt::format(R"({{"type":"repair","t":{},"robot":{},"node":{}}})"
+                       "\n",
+                       t, json_string(robot), json_string(node));
 }
 
 }  // namespace mrpp::sim::detail

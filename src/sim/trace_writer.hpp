@@ -22,7 +22,7 @@ class TraceWriter {
 
   void header(const map::Map& m, const std::vector<char>& edge_in_trace, std::string_view planner,
               std::uint64_t seed, double duration, const std::vector<RobotSpec>& fleet,
-              const std::vector<NodeId>& starts);
+              const std::vector<NodeId>& starts, const std::string& extra_fields = {});
   void task(double t, std::string_view robot, std::string_view goal, std::string_view start,
             double optimal);
   void depart(double t, std::string_view robot, std::string_view from, std::string_view to);
@@ -33,6 +33,15 @@ class TraceWriter {
   /// A plan event; `fields` is the already-formatted tail (`,"k":v...`), may be empty.
   void plan(double t, const std::string& fields);
   void summary(const std::string& json_object);
+
+  // Execution noise (docs/trace-format.md): a traversal slower than nominal, a service stop at a
+  // reached goal, a breakdown (until < 0: permanent; lost_goal empty: no task was open), a repair.
+  void delay(double t, std::string_view robot, std::string_view from, std::string_view to,
+             double nominal, double actual, std::string_view cause);
+  void dwell(double t, std::string_view robot, std::string_view node, double until);
+  void breakdown(double t, std::string_view robot, std::string_view node, double until,
+                 std::string_view lost_goal);
+  void repair(double t, std::string_view robot, std::string_view node);
 
  private:
   std::ostream* out_;

@@ -37,6 +37,13 @@
 //             summary, and every holding or crossing violation above. For "naive", holding and
 //             crossing are not rules; instead the validator counts conflicts itself (rule below)
 //             and the counts must equal both the summary's and the collision events'.
+//  noise:     `delay` names the robot's edge at the time of its depart, with actual > nominal
+//             and a known cause; `dwell` is at the robot's node, at rest, with no open task and
+//             `until` > t; `breakdown` is at the robot's node, at rest, its `task_lost` is its
+//             open task (which it then no longer has) or null when it had none; `repair` follows
+//             a non-permanent breakdown of that robot at its node. A dwelling robot gets no task
+//             and does not depart before `until`; a broken one gets no task and does not depart
+//             until repaired (never, when permanent).
 //  metrics:   throughput (complete events with t <= duration), poe_task (mean executed/optimal over
 //             them), poe_avg (sum executed / sum optimal), collisions and plan_calls (number of
 //             plan events) equal the summary's (1e-9 relative for the two POE values).
@@ -243,6 +250,8 @@ class Checker {
     std::vector<char> allowed;  // per edge; empty: every edge
     bool has_fragment = false;  // listed in some plan event's `fragments` yet
     std::vector<int> fragment;  // the last one listed
+    double busy_until = -1.0;   // dwelling or broken until then (infinity: broken for good)
+    bool broken = false;
     bool moving() const { return edge >= 0; }
   };
   struct LastDepart {
@@ -495,6 +504,8 @@ class Checker {
       plan(j);
     } else if (type == "collision") {
       collision(j, t);
+    } else if (type == "delay" || type == "dwell" || type == "breakdown" || type == "repair") {
+      noise_event(j, type, t);
     } else {
       fail("format", "unknown event type '" + type + "'");
     }
@@ -506,7 +517,77 @@ class Checker {
     return s.str();
   }
 
-  void task(const nlohmann::json& j, double) {
+  // A late traversal, a service stop, a breakdown or a repair (execution noise).
+  void noise_event(const nlohmann::json& j, const std::string& type, double t) {
+    const int ri = robot_field(j, type.c_str());
+    if (ri < 0) return;
+    Robot& r = robots_[ri];
+    if (type == "delay") {
+      const int from = node_field(j, "from", "delay");
+      const int to = node_field(j, "to", "delay");
+      double nominal = 0.0, actual = 0.0;
+      const bool nums =
+          number(j, "nominal", nominal, "delay") && number(j, "actual", actual, "delay");
+      const std::string cause =
+          j.contains("cause") && j["cause"].is_string() ? j["cause"].get<std::string>() : "";
+      if (cause != "delay" && cause != "speed" && cause != "delay+speed")
+        fail("noise", "delay: unknown cause '" + cause + "'");
+      if (from < 0 || to < 0 || !nums) return;
+      if (!r.moving() || edges_[r.edge].from != from || edges_[r.edge].to != to || r.depart_t != t)
+        fail("noise", "robot '" + r.name + "': delay on " + names_[from] + "->" + names_[to] +
+                          " is not the edge it just departed along");
+      if (!(actual > nominal))
+        fail("noise", "robot '" + r.name + "': delay with actual " + num_str(actual) +
+                          " s not above nominal " + num_str(nominal) + " s");
+      return;
+    }
+    const int node = node_field(j, "node", type.c_str());
+    if (node < 0) return;
+    if (r.moving() || r.at != node)
+      fail("noise", "robot '" + r.name + "': " + type + " at '" + names_[node] +
+                        "', which is not where it stands");
+    if (type == "dwell") {
+      double until = 0.0;
+      if (!number(j, "until", until, "dwell")) return;
+      if (r.has_task) fail("noise", "robot '" + r.name + "' dwells with an open task");
+      if (!(until > t)) fail("noise", "robot '" + r.name + "': dwell ends before it starts");
+      r.busy_until = until;
+    } else if (type == "breakdown") {
+      const bool permanent =
+          j.contains("permanent") && j["permanent"].is_boolean() && j["permanent"].get<bool>();
+      if (!j.contains("permanent") || !j["permanent"].is_boolean())
+        fail("noise", "breakdown: 'permanent' is not true or false");
+      double until = std::numeric_limits<double>::infinity();
+      if (!permanent && !number(j, "until", until, "breakdown")) return;
+      if (!j.contains("task_lost")) fail("noise", "breakdown: no 'task_lost'");
+      const bool lost = j.contains("task_lost") && !j["task_lost"].is_null();
+      if (lost) {
+        const int goal = node_field(j, "task_lost", "breakdown");
+        if (!r.has_task || goal != r.goal)
+          fail("noise", "robot '" + r.name + "': breakdown loses a task it does not have");
+      } else if (r.has_task) {
+        fail("noise", "robot '" + r.name + "': breakdown with an open task that it does not lose");
+      }
+      r.has_task = false;
+      r.goal = -1;
+      r.broken = true;
+      r.busy_until = until;
+    } else {  // repair
+      if (!r.broken || !std::isfinite(r.busy_until))
+        fail("noise", "robot '" + r.name + "' is repaired without a breakdown that ends");
+      else if (t < r.busy_until - 1e-9)
+        fail("noise", "robot '" + r.name + "' is repaired before its repair time");
+      r.broken = false;
+      r.busy_until = -1.0;
+    }
+  }
+  void check_not_busy(const Robot& r, double t, const char* what) {
+    if (r.broken || t < r.busy_until - 1e-9)
+      fail("noise",
+           "robot '" + r.name + "' " + what + " while " + (r.broken ? "broken" : "dwelling"));
+  }
+
+  void task(const nlohmann::json& j, double t) {
     ++rep_.metrics.tasks;
     const int ri = robot_field(j, "task");
     const int goal = node_field(j, "goal", "task");
@@ -515,6 +596,7 @@ class Checker {
     const bool has_opt = number(j, "optimal", optimal, "task");
     if (ri < 0 || goal < 0 || start < 0 || !has_opt) return;
     Robot& r = robots_[ri];
+    check_not_busy(r, t, "gets a task");
     if (r.moving()) {
       fail("task", "robot '" + r.name + "' gets a task while on edge " + edge_name(r.edge));
     } else if (start != r.at) {
@@ -554,6 +636,7 @@ class Checker {
     const int to = node_field(j, "to", "depart");
     if (ri < 0 || from < 0 || to < 0) return;
     Robot& r = robots_[ri];
+    check_not_busy(r, t, "departs");
     if (r.moving()) {
       fail("motion", "robot '" + r.name + "' departs from '" + names_[from] +
                          "' while still on edge " + edge_name(r.edge));

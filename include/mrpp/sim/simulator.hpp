@@ -14,6 +14,7 @@
 #include "mrpp/map/map.hpp"
 #include "mrpp/metrics/metrics.hpp"
 #include "mrpp/sim/fleet.hpp"
+#include "mrpp/sim/noise.hpp"
 
 namespace mrpp::sim {
 
@@ -28,6 +29,7 @@ struct SimulationConfig {
   double replan_interval = 1.0;
   std::ostream* trace = nullptr;  ///< mrpp-trace/1 JSON Lines, if set
   bool trace_timing = false;      ///< add wall_us to plan events (breaks byte-for-byte identity)
+  NoiseConfig noise;              ///< execution noise (docs/simulator.md); off by default
 };
 
 struct SimulationResult {
@@ -35,6 +37,7 @@ struct SimulationResult {
   std::string planner;
   std::size_t robots = 0;
   double wall_s = 0.0;  ///< wall-clock time of the whole run
+  NoiseMetrics noise;   ///< all zero without noise
 };
 
 /// Runs one simulation. Throws ConfigError / UnknownNameError for bad configurations (unknown
