@@ -16,9 +16,11 @@
 #include "mrpp/core/error.hpp"
 #include "mrpp/core/text.hpp"
 #include "mrpp/experiment/aggregate.hpp"
+#include "mrpp/experiment/noise_table.hpp"
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/io/files.hpp"
 #include "mrpp/planning/planner.hpp"
+#include "noise_options.hpp"
 #include "validators.hpp"
 
 namespace mrpp::cli {
@@ -28,6 +30,8 @@ namespace {
 struct GridOptions {
   std::string map_file, planners = "all", robots = "5-10", seeds = "1-3";
   double duration = 3600.0, speed = 0.8;
+  sim::NoiseConfig noise;
+  std::string delay_ps;  // experiment: the delay-probability axis, a comma list
 };
 
 void add_grid_options(CLI::App* cmd, GridOptions& g) {
@@ -44,6 +48,7 @@ void add_grid_options(CLI::App* cmd, GridOptions& g) {
   cmd->add_option("--speed", g.speed, "robot speed, m/s")
       ->capture_default_str()
       ->check(positive_number());
+  add_noise_options(cmd, g.noise, &g.delay_ps);
 }
 
 experiment::ExperimentSpec make_spec(const GridOptions& g) {
@@ -66,6 +71,16 @@ experiment::ExperimentSpec make_spec(const GridOptions& g) {
     s.seeds.push_back(static_cast<std::uint64_t>(v));
   s.duration_s = g.duration;
   s.speed = g.speed;
+  s.noise.clear();
+  if (g.delay_ps.empty()) {
+    s.noise.push_back(g.noise);
+  } else {
+    for (double p : experiment::parse_probability_list(g.delay_ps, "--delay-p")) {
+      sim::NoiseConfig n = g.noise;
+      n.delay_p = p;
+      s.noise.push_back(n);
+    }
+  }
   return s;
 }
 
@@ -126,6 +141,7 @@ void add_experiment_command(CLI::App& app) {
         outputs.push_back({"--out", out_dir / f});
       }
       outputs.push_back({"--out", out_dir / files::kManifestName});
+      outputs.push_back({"--out", out_dir / "noise.csv"});
       if (!opt->no_plots) {
         for (std::string_view f : experiment::kFigureFiles)
           outputs.push_back({"--out", out_dir / f});
@@ -166,8 +182,13 @@ void add_experiment_command(CLI::App& app) {
     files::StagingDir staging(out_dir, "mrpp-experiment");
 
     ProgressBar bar;
+    std::vector<sim::NoiseMetrics> noise;
     const auto results = experiment::run_experiment(
-        spec, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+        spec, [&](std::size_t done, std::size_t total) { bar.update(done, total); }, &noise);
+    const bool any_noise = std::any_of(spec.noise.begin(), spec.noise.end(),
+                                       [](const sim::NoiseConfig& n) { return n.enabled(); });
+    std::ostringstream noise_csv;
+    if (any_noise) experiment::write_noise_csv(noise_csv, spec, results, noise);
     std::ostringstream csv;
     experiment::write_trials_csv(csv, results);
     files::write_file(staging.file("trials.csv"), csv.str(), "trials.csv");
@@ -176,6 +197,7 @@ void add_experiment_command(CLI::App& app) {
     a.out_dir = out_dir;
     a.plots = !opt->no_plots;
     const experiment::AggregateReport report = experiment::aggregate(a);
+    if (any_noise) files::write_file(out_dir / "noise.csv", noise_csv.str(), "noise.csv");
     cleanup.active = false;
     std::cout << experiment::render_summary_md(report.summary);
     std::printf("\nwrote %s/{trials.csv,summary.md,summary.json,manifest.json%s}\n",
@@ -206,6 +228,7 @@ void add_trial_command(CLI::App& app) {
       ->capture_default_str()
       ->check(positive_number());
   cmd->add_option("--out", opt->out, "trial JSON file to write")->required();
+  add_noise_options(cmd, opt->grid.noise);
   cmd->callback([opt] {
     files::check_distinct({{"--map", opt->grid.map_file}}, {{"--out", opt->out}});
     const std::filesystem::path out(opt->out);
@@ -219,11 +242,17 @@ void add_trial_command(CLI::App& app) {
     spec.seeds = {opt->seed};
     spec.duration_s = opt->grid.duration;
     spec.speed = opt->grid.speed;
+    spec.noise = {opt->grid.noise};
     experiment::validate_spec(spec);
+    sim::NoiseMetrics noise;
     const experiment::TrialResult t =
-        experiment::run_trial(spec, {opt->planner, opt->robots, opt->seed});
+        experiment::run_trial(spec, {opt->planner, opt->robots, opt->seed, 0}, &noise);
     nlohmann::json j;
     experiment::to_json(j, t);
+    if (opt->grid.noise.enabled()) {  // extra keys: trial readers ignore them
+      j["noise"] = opt->grid.noise.label();
+      j["noise_metrics"] = sim::noise_json(noise);
+    }
     file.stream() << j.dump(2) << "\n";
     file.commit();
   });

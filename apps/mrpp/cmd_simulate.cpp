@@ -12,6 +12,7 @@
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/simulator.hpp"
 #include "mrpp/viewer/replay.hpp"
+#include "noise_options.hpp"
 #include "validators.hpp"
 
 namespace mrpp::cli {
@@ -53,6 +54,15 @@ void print_metrics(std::FILE* to, const sim::SimulationResult& r, const sim::Sim
              m.collisions_edge, m.collisions_crossing);
   fmt::print(to, "planning instances   {} (p50 {:.0f} us, p95 {:.0f} us, max {:.0f} us)\n",
              m.plan_calls, m.plan_us_p50, m.plan_us_p95, m.plan_us_max);
+  if (c.noise.enabled()) {
+    const sim::NoiseMetrics& n = r.noise;
+    fmt::print(to, "noise                {}\n", c.noise.label());
+    fmt::print(to, "  delays             {} traversals, {:.1f} s lost\n", n.delays, n.delay_time_s);
+    fmt::print(to, "  dwell              {} stops, {:.1f} s\n", n.dwells, n.dwell_time_s);
+    fmt::print(to, "  breakdowns         {} ({} permanent), {} tasks lost, {:.1f} s broken\n",
+               n.breakdowns, n.permanent_failures, n.tasks_lost, n.repair_time_s);
+    fmt::print(to, "  waiting for late   {:.1f} s\n", n.late_wait_s);
+  }
   fmt::print(to, "wall time            {:.3f} s ({:.0f} simulated s per wall s)\n", r.wall_s,
              c.duration / std::max(r.wall_s, 1e-9));
 }
@@ -67,6 +77,7 @@ void add_simulate_command(CLI::App& app) {
     std::uint64_t seed = 1;
     bool timing = false, view = false;
     std::vector<std::string> params;
+    sim::NoiseConfig noise;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("simulate", "Run one lifelong multi-robot simulation");
@@ -101,6 +112,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--metrics-json", opt->metrics_json,
                   "write the summary object here ('-': standard output)");
   cmd->add_flag("--view", opt->view, "also write the replay viewer page next to the trace");
+  add_noise_options(cmd, opt->noise);
   cmd->callback([opt] {
     namespace fs = std::filesystem;
     if (opt->view && opt->trace.empty()) throw ConfigError("--view needs --trace FILE");
@@ -130,6 +142,7 @@ void add_simulate_command(CLI::App& app) {
     c.seed = opt->seed;
     c.replan_interval = opt->replan;
     c.trace_timing = opt->timing;
+    c.noise = opt->noise;
     // Opened before the run, so an output that cannot be written stops it early; committed only
     // after it, so a failed or interrupted run leaves nothing behind.
     std::optional<files::OutputFile> trace, metrics;

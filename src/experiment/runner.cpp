@@ -19,9 +19,11 @@ namespace mrpp::experiment {
 
 std::vector<TrialSpec> expand_trials(const ExperimentSpec& spec) {
   std::vector<TrialSpec> out;
-  for (const std::string& p : spec.planners) {
-    for (int r : spec.robots) {
-      for (std::uint64_t s : spec.seeds) out.push_back({p, r, s});
+  for (std::size_t n = 0; n < spec.noise.size(); ++n) {
+    for (const std::string& p : spec.planners) {
+      for (int r : spec.robots) {
+        for (std::uint64_t s : spec.seeds) out.push_back({p, r, s, n});
+      }
     }
   }
   return out;
@@ -61,10 +63,20 @@ void validate_spec(const ExperimentSpec& spec) {
   if (!(spec.duration_s > 0.0)) throw ConfigError("experiment: duration must be positive");
   if (!(spec.speed > 0.0)) throw ConfigError("experiment: speed must be positive");
   if (spec.jobs < 1) throw ConfigError("experiment: --jobs must be at least 1");
+  if (spec.noise.empty()) throw ConfigError("experiment: no noise level given");
+  std::vector<std::string> labels;
+  for (const sim::NoiseConfig& n : spec.noise) {
+    sim::validate_noise(n);
+    labels.push_back(n.label());
+  }
+  if (const auto l = first_repeat(labels))
+    throw ConfigError(fmt::format("experiment: noise level {} is given twice", *l));
 }
 
-TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial) {
+TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial,
+                      sim::NoiseMetrics* noise) {
   sim::SimulationConfig c;
+  c.noise = spec.noise.at(trial.noise);
   c.map = spec.map;
   c.fleet = sim::uniform_fleet(trial.robots, spec.speed);
   c.planner = trial.planner;
@@ -74,6 +86,11 @@ TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial) {
   const metrics::RunMetrics& m = r.metrics;
   TrialResult t;
   t.map = spec.map->name();
+  if (c.noise.enabled()) {  // one grid cell per noise level (not `+= "@" + ...`: GCC 12 -Wrestrict)
+    t.map += '@';
+    t.map += c.noise.label();
+  }
+  if (noise) *noise = r.noise;
   t.planner = trial.planner;
   t.robots = trial.robots;
   t.seed = trial.seed;
@@ -95,11 +112,12 @@ TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial) {
   return t;
 }
 
-std::vector<TrialResult> run_experiment(const ExperimentSpec& spec,
-                                        const TrialProgressFn& progress) {
+std::vector<TrialResult> run_experiment(const ExperimentSpec& spec, const TrialProgressFn& progress,
+                                        std::vector<sim::NoiseMetrics>* noise) {
   validate_spec(spec);
   const std::vector<TrialSpec> trials = expand_trials(spec);
   std::vector<TrialResult> results(trials.size());
+  std::vector<sim::NoiseMetrics> noise_results(trials.size());
   std::atomic<std::size_t> next{0};
   std::size_t done = 0;
   std::mutex mu;
@@ -113,7 +131,7 @@ std::vector<TrialResult> run_experiment(const ExperimentSpec& spec,
         if (error) return;
       }
       try {
-        results[i] = run_trial(spec, trials[i]);
+        results[i] = run_trial(spec, trials[i], &noise_results[i]);
       } catch (...) {
         std::lock_guard lock(mu);
         if (!error) error = std::current_exception();
@@ -130,6 +148,7 @@ std::vector<TrialResult> run_experiment(const ExperimentSpec& spec,
   for (int k = 0; k < n; ++k) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  if (noise) *noise = std::move(noise_results);
   return results;
 }
 
@@ -152,12 +171,14 @@ std::vector<std::string> trial_commands(const ExperimentSpec& spec,
               shell_quote(std::filesystem::absolute(spec.map_file).lexically_normal().string());
   std::vector<std::string> out;
   for (const TrialSpec& t : expand_trials(spec)) {
-    const std::string file = fmt::format("{}-{}-{}.json", t.planner, t.robots, t.seed);
-    out.push_back(
-        fmt::format("{} trial{} --planner {} --robots {} --seed {} --duration {} "
-                    "--speed {} --out {}",
-                    shell_quote(bin.string()), map_arg, t.planner, t.robots, t.seed,
-                    spec.duration_s, spec.speed, shell_quote((dir / file).string())));
+    const sim::NoiseConfig& noise = spec.noise.at(t.noise);
+    const std::string level = noise.enabled() ? fmt::format("-noise{}", t.noise) : "";
+    const std::string file = fmt::format("{}-{}-{}{}.json", t.planner, t.robots, t.seed, level);
+    out.push_back(fmt::format(
+        "{} trial{} --planner {} --robots {} --seed {} --duration {} "
+        "--speed {}{} --out {}",
+        shell_quote(bin.string()), map_arg, t.planner, t.robots, t.seed, spec.duration_s,
+        spec.speed, sim::noise_cli_args(noise), shell_quote((dir / file).string())));
   }
   return out;
 }

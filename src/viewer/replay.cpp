@@ -140,6 +140,13 @@ class TraceChecker {
     optional_number(h, "duration", "header");
     optional_number(h, "seed", "header");
     optional_string(h, "planner", "header");
+    if (h.contains("noise")) {
+      const json& n = h["noise"];
+      if (!n.is_object() || !std::all_of(n.begin(), n.end(), [](const json& v) {
+            return v.is_number() && std::isfinite(v.get<double>());
+          }))
+        fail("header: \"noise\" must be an object of numbers");
+    }
     auto map = h.find("map");
     if (map == h.end() || !map->is_object()) fail("header: missing object \"map\"");
     auto nodes = map->find("nodes");
@@ -238,6 +245,29 @@ class TraceChecker {
       optional_string(e, "kind", where);
     } else if (type == "plan") {
       plan(e);
+    } else if (type == "delay" || type == "dwell" || type == "breakdown" || type == "repair") {
+      noise_event(e, type);
+    }
+  }
+
+  // Execution noise (docs/trace-format.md): every field the viewer shows, with its type.
+  void noise_event(const json& e, const std::string& type) const {
+    known_robot(e, type);
+    if (type == "delay") {
+      known_node(e, "from", type);
+      known_node(e, "to", type);
+      number_field(e, "nominal", type);
+      number_field(e, "actual", type);
+      optional_string(e, "cause", type);
+      return;
+    }
+    known_node(e, "node", type);
+    if (type == "dwell") number_field(e, "until", type);
+    if (type == "breakdown") {
+      if (!e.contains("permanent") || !e["permanent"].is_boolean())
+        fail("breakdown: \"permanent\" must be true or false");
+      optional_number(e, "until", type);
+      if (e.contains("task_lost") && !e["task_lost"].is_null()) known_node(e, "task_lost", type);
     }
   }
 
@@ -290,6 +320,7 @@ class TraceChecker {
         {"collisions", Shape::kNumberObject},
         {"deadlocks", Shape::kNumberObject},
         {"tasks_per_robot", Shape::kNumberList},
+        {"noise", Shape::kNumberObject},
     };
     // null stands for an undefined number (a POE without tasks).
     auto number = [](const json& v) {
