@@ -1,4 +1,4 @@
-// Execution noise (docs/simulator.md): delays, speed noise, dwell and breakdowns must never cost
+// Execution noise (docs/noise.md): delays, speed noise, dwell and breakdowns must never cost
 // safety (every planner but Naive stays collision-free, checked by the independent trace
 // validator), must not cost liveness where a way around a broken robot exists, must be
 // deterministic, and must leave the traces of runs without noise exactly as they were.

@@ -29,7 +29,7 @@ struct SimulationConfig {
   double replan_interval = 1.0;
   std::ostream* trace = nullptr;  ///< mrpp-trace/1 JSON Lines, if set
   bool trace_timing = false;      ///< add wall_us to plan events (breaks byte-for-byte identity)
-  NoiseConfig noise;              ///< execution noise (docs/simulator.md); off by default
+  NoiseConfig noise;              ///< execution noise (docs/noise.md); off by default
 };
 
 struct SimulationResult {
