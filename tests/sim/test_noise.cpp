@@ -275,6 +275,76 @@ TEST(NoiseDeterminism, TaskStreamIsThatOfTheRunWithoutNoise) {
             first_lines(off.trace, 9).substr(first_lines(off.trace, 1).size()));
 }
 
+// ---- the validator catches broken noise rules -------------------------------------------
+
+// A noisy trace, changed one line at a time: each change must be caught.
+TEST(NoiseValidator, CatchesEachBrokenNoiseRule) {
+  NoiseConfig n = everything_on();
+  n.permanent_share = 0.0;  // repairs to drop
+  n.breakdown_rate = 6.0;
+  const NoisyRun r = simulate("fragment-space-time", default_map(), 6, 1800.0, 2, n);
+  ASSERT_TRUE(mrpp::trace_check::validate_trace(r.trace).valid());
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(r.trace);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  auto joined = [](const std::vector<std::string>& ls) {
+    std::string t;
+    for (const auto& l : ls) t += l + "\n";
+    return t;
+  };
+  auto first = [&](const std::string& type, auto&& pred) -> std::size_t {
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      if (lines[i].rfind("{\"type\":\"" + type + "\"", 0) != 0) continue;
+      if (pred(nlohmann::json::parse(lines[i]))) return i;
+    }
+    return lines.size();
+  };
+  auto any = [](const nlohmann::json&) { return true; };
+
+  // A delay whose actual time is not above nominal.
+  const std::size_t d = first("delay", any);
+  ASSERT_LT(d, lines.size());
+  {
+    auto ls = lines;
+    auto j = nlohmann::json::parse(ls[d]);
+    j["actual"] = j["nominal"];
+    ls[d] = j.dump();
+    EXPECT_TRUE(mrpp::trace_check::validate_trace(joined(ls)).mentions("not above nominal"));
+  }
+  // A breakdown that loses a task the robot does not have.
+  const std::size_t b =
+      first("breakdown", [](const nlohmann::json& j) { return j["task_lost"].is_string(); });
+  ASSERT_LT(b, lines.size());
+  {
+    auto ls = lines;
+    auto j = nlohmann::json::parse(ls[b]);
+    j["task_lost"] = j["node"];
+    ls[b] = j.dump();
+    EXPECT_TRUE(
+        mrpp::trace_check::validate_trace(joined(ls)).mentions("loses a task it does not have"));
+  }
+  // A repair left out: the robot then gets a task (or departs) while broken.
+  const std::size_t k = first("repair", any);
+  ASSERT_LT(k, lines.size());
+  {
+    auto ls = lines;
+    ls.erase(ls.begin() + static_cast<std::ptrdiff_t>(k));
+    EXPECT_TRUE(mrpp::trace_check::validate_trace(joined(ls)).mentions("while broken"));
+  }
+  // A dwell that ends before it starts.
+  const std::size_t w = first("dwell", any);
+  ASSERT_LT(w, lines.size());
+  {
+    auto ls = lines;
+    auto j = nlohmann::json::parse(ls[w]);
+    j["until"] = j["t"];
+    ls[w] = j.dump();
+    EXPECT_TRUE(mrpp::trace_check::validate_trace(joined(ls)).mentions("dwell ends before"));
+  }
+}
+
 // ---- noise off: the traces of before, byte for byte ---------------------------------------
 
 // FNV-1a (64 bit) of a trace without its summary line: scripts/noise_off_golden.py computes
