@@ -183,6 +183,43 @@ std::optional<double> paper_table2_percent(std::string_view planner, int robots)
 
 // ---- summarize -----------------------------------------------------------------------------
 
+namespace {
+
+GroupValue aggregate_field(const TrialField& f, const std::vector<double>& v) {
+  GroupValue out{&f, {}, kNaN};
+  switch (f.aggregation) {
+    case Aggregation::kKey:
+      break;
+    case Aggregation::kMeanCi:
+      out.stat = describe(v);
+      break;
+    case Aggregation::kMean:
+      out.value = describe(v).mean;
+      break;
+    case Aggregation::kSum:
+      out.value = 0.0;
+      for (double x : v) out.value += x;
+      break;
+    case Aggregation::kMax:
+      out.value = v.empty() ? kNaN : *std::max_element(v.begin(), v.end());
+      break;
+    case Aggregation::kTrialsAbove0:
+      out.value =
+          static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return x > 0.0; }));
+      break;
+  }
+  return out;
+}
+
+}  // namespace
+
+double GroupSummary::value(std::string_view name) const {
+  for (const GroupValue& v : values) {
+    if (v.field->group_name == name && v.field->aggregation != Aggregation::kMeanCi) return v.value;
+  }
+  throw Error(fmt::format("summary: no aggregate named '{}'", name));
+}
+
 Summary summarize(const std::vector<TrialResult>& trials) {
   Summary out;
   std::map<GroupKey, std::vector<const TrialResult*>> groups;
@@ -195,38 +232,24 @@ Summary summarize(const std::vector<TrialResult>& trials) {
     g.map = key.map;
     g.planner = key.planner;
     g.robots = key.robots;
-    std::vector<double> thr;
-    std::vector<double> poe_avg;
-    std::vector<double> poe_task;
-    double duration = 0.0;
-    double p50 = 0.0;
     for (const TrialResult* t : members) {
       if (!g.seeds.empty() && g.seeds.back() == t->seed) {
         throw Error(fmt::format("duplicate trial (map {}, planner {}, robots {}, seed {})", t->map,
                                 t->planner, t->robots, t->seed));
       }
       g.seeds.push_back(t->seed);
-      thr.push_back(t->throughput);
-      poe_avg.push_back(t->poe_avg);
-      poe_task.push_back(t->poe_task);
-      duration += t->duration_s;
-      g.collisions_node += t->collisions_node;
-      g.collisions_edge += t->collisions_edge;
-      g.collisions_crossing += t->collisions_crossing;
-      g.deadlocks_detected += t->deadlocks_detected;
-      g.deadlocks_resolved += t->deadlocks_resolved;
-      g.longest_stuck_s = std::max(g.longest_stuck_s, t->longest_stuck_s);
-      if (t->robots_stuck_at_end > 0) ++g.runs_stuck_at_end;
-      p50 += t->plan_us_p50;
-      g.plan_us_p95 = std::max(g.plan_us_p95, t->plan_us_p95);
-      g.wall_s += t->wall_s;
     }
-    const auto n = static_cast<double>(members.size());
-    g.duration_s = duration / n;
-    g.plan_us_p50 = p50 / n;
-    g.throughput = describe(thr);
-    g.poe_avg = describe(poe_avg);
-    g.poe_task = describe(poe_task);
+    for (const TrialField& f : kTrialFields) {
+      if (f.aggregation == Aggregation::kKey) continue;
+      std::vector<double> v;
+      for (const TrialResult* t : members) v.push_back(f.value(*t));
+      g.values.push_back(aggregate_field(f, v));
+      if (f.aggregation == Aggregation::kMeanCi) {
+        if (f.name == "throughput") g.throughput = g.values.back().stat;
+        if (f.name == "poe_avg") g.poe_avg = g.values.back().stat;
+        if (f.name == "poe_task") g.poe_task = g.values.back().stat;
+      }
+    }
     out.groups.push_back(std::move(g));
   }
 
@@ -564,23 +587,43 @@ std::string render_summary_md(const Summary& s) {
     }
     line();
 
-    // Every group.
+    // Every group: one column per distinct TrialField::column, in table order.
     line("### Per planner and fleet size");
     line();
-    line(
-        "| Planner | Robots | Seeds | Throughput | POE_avg | POE_task | Collisions n/e/c | "
-        "Deadlocks det/res | Longest stuck (s) | Runs stuck at end | Plan p50 / max p95 (µs) | "
-        "Wall (s) |");
-    line("|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|");
+    std::vector<std::string_view> columns;
+    for (const TrialField& f : kTrialFields) {
+      if (f.aggregation == Aggregation::kKey || f.column.empty()) continue;
+      if (std::find(columns.begin(), columns.end(), f.column) == columns.end())
+        columns.push_back(f.column);
+    }
+    std::string head = "| Planner | Robots | Seeds |";
+    std::string rule = "|---|--:|--:|";
+    for (std::string_view c : columns) {
+      head += fmt::format(" {} |", c);
+      rule += "--:|";
+    }
+    line(head);
+    line(rule);
     for (const auto& g : s.groups) {
       if (g.map != map) continue;
-      line(fmt::format(
-          "| {} | {} | {} | {} | {} | {} | {}/{}/{} | {}/{} | {:.1f} | {} | {:.0f} / {:.0f} "
-          "| {:.1f} |",
-          display_name(g.planner), g.robots, g.seeds.size(), mean_ci(g.throughput, 1),
-          mean_ci(g.poe_avg, 3), mean_ci(g.poe_task, 3), g.collisions_node, g.collisions_edge,
-          g.collisions_crossing, g.deadlocks_detected, g.deadlocks_resolved, g.longest_stuck_s,
-          g.runs_stuck_at_end, g.plan_us_p50, g.plan_us_p95, g.wall_s));
+      std::string row =
+          fmt::format("| {} | {} | {} |", display_name(g.planner), g.robots, g.seeds.size());
+      for (std::string_view c : columns) {
+        std::vector<std::string> parts;
+        for (const GroupValue& v : g.values) {
+          if (v.field->column != c) continue;
+          if (v.field->aggregation == Aggregation::kMeanCi) {
+            parts.push_back(mean_ci(v.stat, v.field->decimals));
+          } else if (v.field->integer_aggregate()) {
+            parts.push_back(fmt::format("{:.0f}", v.value));
+          } else {
+            parts.push_back(fixed_or_dash(v.value, v.field->decimals));
+          }
+        }
+        const bool spaced = c.find(" / ") != std::string_view::npos;
+        row += fmt::format(" {} |", fmt::join(parts, spaced ? " / " : "/"));
+      }
+      line(row);
     }
     line();
   }
@@ -624,25 +667,22 @@ json summary_to_json(const Summary& s) {
 
   j["groups"] = json::array();
   for (const auto& g : s.groups) {
-    j["groups"].push_back(json{{"map", g.map},
-                               {"planner", g.planner},
-                               {"label", display_name(g.planner)},
-                               {"robots", g.robots},
-                               {"seeds", g.seeds},
-                               {"throughput", stat_json(g.throughput)},
-                               {"poe_avg", stat_json(g.poe_avg)},
-                               {"poe_task", stat_json(g.poe_task)},
-                               {"duration_s", g.duration_s},
-                               {"collisions_node", g.collisions_node},
-                               {"collisions_edge", g.collisions_edge},
-                               {"collisions_crossing", g.collisions_crossing},
-                               {"deadlocks_detected", g.deadlocks_detected},
-                               {"deadlocks_resolved", g.deadlocks_resolved},
-                               {"longest_stuck_s", g.longest_stuck_s},
-                               {"runs_stuck_at_end", g.runs_stuck_at_end},
-                               {"plan_us_p50", g.plan_us_p50},
-                               {"plan_us_p95", g.plan_us_p95},
-                               {"wall_s", g.wall_s}});
+    json gj{{"map", g.map},
+            {"planner", g.planner},
+            {"label", display_name(g.planner)},
+            {"robots", g.robots},
+            {"seeds", g.seeds}};
+    for (const GroupValue& v : g.values) {
+      const std::string key(v.field->group_name);
+      if (v.field->aggregation == Aggregation::kMeanCi) {
+        gj[key] = stat_json(v.stat);
+      } else if (v.field->integer_aggregate()) {
+        gj[key] = static_cast<long long>(std::llround(v.value));
+      } else {
+        gj[key] = number_or_null(v.value);
+      }
+    }
+    j["groups"].push_back(std::move(gj));
   }
   j["table2"] = json::array();
   for (const auto& r : s.relative) {

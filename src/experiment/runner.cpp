@@ -89,6 +89,11 @@ TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial) {
   t.deadlocks_resolved = m.deadlocks_resolved;
   t.longest_stuck_s = m.longest_stuck_s;
   t.robots_stuck_at_end = m.robots_stuck_at_end;
+  t.longest_task_s = m.longest_task_s;
+  t.longest_task_x_optimal = m.longest_task_x_optimal;
+  t.oldest_open_task_s = m.oldest_open_task_s;
+  t.tasks_open_over_600s = m.tasks_open_over_600s;
+  t.task_p95_s = m.task_p95_s;
   t.plan_us_p50 = m.plan_us_p50;
   t.plan_us_p95 = m.plan_us_p95;
   t.wall_s = r.wall_s;

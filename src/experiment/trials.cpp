@@ -122,41 +122,24 @@ double parse_double(std::string_view s, std::string_view column) {
 
 TrialResult trial_from_fields(const std::vector<std::string>& f) {
   TrialResult t;
-  std::size_t c = 0;
-  auto next = [&]() -> std::pair<std::string_view, std::string_view> {
-    const std::size_t k = c++;
-    return {f[k], kTrialColumns[k]};
-  };
-  auto text = [&] { return std::string(next().first); };
-  auto integer = [&] {
-    auto [s, name] = next();
-    return parse_int(s, name);
-  };
-  auto real = [&] {
-    auto [s, name] = next();
-    return parse_double(s, name);
-  };
-  t.map = text();
-  t.planner = text();
-  t.robots = integer();
-  {
-    auto [s, name] = next();
-    t.seed = parse_u64(s, name);
+  for (std::size_t i = 0; i < kColumnCount; ++i) {
+    const TrialField& c = kTrialFields[i];
+    switch (c.type) {
+      case FieldType::kText:
+        t.*c.text = f[i];
+        break;
+      case FieldType::kCount:
+        t.*c.count = parse_int(f[i], c.name);
+        break;
+      case FieldType::kSeed:
+        t.*c.seed = parse_u64(f[i], c.name);
+        break;
+      case FieldType::kNumber:
+      case FieldType::kRatio:
+        t.*c.number = parse_double(f[i], c.name);
+        break;
+    }
   }
-  t.duration_s = real();
-  t.throughput = integer();
-  t.poe_task = real();
-  t.poe_avg = real();
-  t.collisions_node = integer();
-  t.collisions_edge = integer();
-  t.collisions_crossing = integer();
-  t.deadlocks_detected = integer();
-  t.deadlocks_resolved = integer();
-  t.longest_stuck_s = real();
-  t.robots_stuck_at_end = integer();
-  t.plan_us_p50 = real();
-  t.plan_us_p95 = real();
-  t.wall_s = real();
   return t;
 }
 
@@ -241,40 +224,61 @@ std::filesystem::path canonical_or_self(const std::filesystem::path& p) {
 
 }  // namespace
 
+double TrialField::value(const TrialResult& t) const {
+  switch (type) {
+    case FieldType::kText:
+      return std::numeric_limits<double>::quiet_NaN();
+    case FieldType::kCount:
+      return t.*count;
+    case FieldType::kSeed:
+      return static_cast<double>(t.*seed);
+    case FieldType::kNumber:
+    case FieldType::kRatio:
+      return t.*number;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+bool TrialField::integer_aggregate() const {
+  if (aggregation == Aggregation::kTrialsAbove0) return true;
+  return type == FieldType::kCount &&
+         (aggregation == Aggregation::kSum || aggregation == Aggregation::kMax);
+}
+
+const TrialField* find_trial_field(std::string_view name) {
+  for (const TrialField& f : kTrialFields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
 void validate_trial(const TrialResult& t, const std::string& where) {
   auto fail = [&](std::string_view what) { throw Error(fmt::format("{}: {}", where, what)); };
   if (t.map.empty()) fail("map must not be empty");
   if (t.planner.empty()) fail("planner must not be empty");
+  // Beyond the types: a trial has robots and lasts some time.
   if (t.robots < 1) fail(fmt::format("robots must be >= 1, got {}", t.robots));
   if (!std::isfinite(t.duration_s) || t.duration_s <= 0.0) {
     fail(fmt::format("duration_s must be a positive number of seconds, got {}", t.duration_s));
   }
-  const std::pair<std::string_view, int> counts[] = {
-      {"throughput", t.throughput},
-      {"collisions_node", t.collisions_node},
-      {"collisions_edge", t.collisions_edge},
-      {"collisions_crossing", t.collisions_crossing},
-      {"deadlocks_detected", t.deadlocks_detected},
-      {"deadlocks_resolved", t.deadlocks_resolved},
-      {"robots_stuck_at_end", t.robots_stuck_at_end},
-  };
-  for (const auto& [name, v] : counts) {
-    if (v < 0) fail(fmt::format("{} must be >= 0, got {}", name, v));
-  }
-  const std::pair<std::string_view, double> poes[] = {{"poe_task", t.poe_task},
-                                                      {"poe_avg", t.poe_avg}};
-  for (const auto& [name, v] : poes) {
-    if (!std::isnan(v) && (!std::isfinite(v) || v < 0.0)) {
-      fail(fmt::format("{} must be a non-negative number or nan, got {}", name, v));
-    }
-  }
-  const std::pair<std::string_view, double> times[] = {{"longest_stuck_s", t.longest_stuck_s},
-                                                       {"plan_us_p50", t.plan_us_p50},
-                                                       {"plan_us_p95", t.plan_us_p95},
-                                                       {"wall_s", t.wall_s}};
-  for (const auto& [name, v] : times) {
-    if (!std::isfinite(v) || v < 0.0) {
-      fail(fmt::format("{} must be a non-negative number, got {}", name, v));
+  for (const TrialField& f : kTrialFields) {
+    switch (f.type) {
+      case FieldType::kText:
+        if ((t.*f.text).empty()) fail(fmt::format("{} must not be empty", f.name));
+        break;
+      case FieldType::kCount:
+        if (t.*f.count < 0) fail(fmt::format("{} must be >= 0, got {}", f.name, t.*f.count));
+        break;
+      case FieldType::kSeed:
+        break;
+      case FieldType::kNumber:
+        if (!std::isfinite(t.*f.number) || t.*f.number < 0.0)
+          fail(fmt::format("{} must be a non-negative number, got {}", f.name, t.*f.number));
+        break;
+      case FieldType::kRatio:
+        if (!std::isnan(t.*f.number) && (!std::isfinite(t.*f.number) || t.*f.number < 0.0))
+          fail(fmt::format("{} must be a non-negative number or nan, got {}", f.name, t.*f.number));
+        break;
     }
   }
 }
@@ -291,13 +295,26 @@ void write_trials_csv(std::ostream& out, const std::vector<TrialResult>& trials)
         throw Error(fmt::format("trials.csv: name {} holds a line break", text::quoted(*s)));
       }
     }
-    out << csv_field(t.map) << ',' << csv_field(t.planner) << ',' << t.robots << ',' << t.seed
-        << ',' << format_double(t.duration_s) << ',' << t.throughput << ','
-        << format_double(t.poe_task) << ',' << format_double(t.poe_avg) << ',' << t.collisions_node
-        << ',' << t.collisions_edge << ',' << t.collisions_crossing << ',' << t.deadlocks_detected
-        << ',' << t.deadlocks_resolved << ',' << format_double(t.longest_stuck_s) << ','
-        << t.robots_stuck_at_end << ',' << format_double(t.plan_us_p50) << ','
-        << format_double(t.plan_us_p95) << ',' << format_double(t.wall_s) << '\n';
+    for (std::size_t i = 0; i < kColumnCount; ++i) {
+      const TrialField& f = kTrialFields[i];
+      if (i > 0) out << ',';
+      switch (f.type) {
+        case FieldType::kText:
+          out << csv_field(t.*f.text);
+          break;
+        case FieldType::kCount:
+          out << t.*f.count;
+          break;
+        case FieldType::kSeed:
+          out << t.*f.seed;
+          break;
+        case FieldType::kNumber:
+        case FieldType::kRatio:
+          out << format_double(t.*f.number);
+          break;
+      }
+    }
+    out << '\n';
   }
 }
 
@@ -360,28 +377,27 @@ std::vector<TrialResult> read_trials_csv(std::istream& in, const std::string& so
 }
 
 void to_json(nlohmann::json& j, const TrialResult& t) {
-  j = nlohmann::json{
-      {"format", kTrialJsonFormat},
-      {"version", kTrialJsonVersion},
-      {"map", t.map},
-      {"planner", t.planner},
-      {"robots", t.robots},
-      {"seed", t.seed},
-      {"duration_s", t.duration_s},
-      {"throughput", t.throughput},
-      {"poe_task", json_poe(t.poe_task)},
-      {"poe_avg", json_poe(t.poe_avg)},
-      {"collisions_node", t.collisions_node},
-      {"collisions_edge", t.collisions_edge},
-      {"collisions_crossing", t.collisions_crossing},
-      {"deadlocks_detected", t.deadlocks_detected},
-      {"deadlocks_resolved", t.deadlocks_resolved},
-      {"longest_stuck_s", t.longest_stuck_s},
-      {"robots_stuck_at_end", t.robots_stuck_at_end},
-      {"plan_us_p50", t.plan_us_p50},
-      {"plan_us_p95", t.plan_us_p95},
-      {"wall_s", t.wall_s},
-  };
+  j = nlohmann::json{{"format", kTrialJsonFormat}, {"version", kTrialJsonVersion}};
+  for (const TrialField& f : kTrialFields) {
+    const std::string key(f.name);
+    switch (f.type) {
+      case FieldType::kText:
+        j[key] = t.*f.text;
+        break;
+      case FieldType::kCount:
+        j[key] = t.*f.count;
+        break;
+      case FieldType::kSeed:
+        j[key] = t.*f.seed;
+        break;
+      case FieldType::kNumber:
+        j[key] = t.*f.number;
+        break;
+      case FieldType::kRatio:
+        j[key] = json_poe(t.*f.number);
+        break;
+    }
+  }
 }
 
 void from_json(const nlohmann::json& j, TrialResult& t) {
@@ -401,24 +417,24 @@ TrialResult trial_from_json(const nlohmann::json& j, const std::string& source) 
       throw Error(fmt::format("unsupported version {} (this mrpp reads version {})", version,
                               kTrialJsonVersion));
     }
-    t.map = json_string(j, "map");
-    t.planner = json_string(j, "planner");
-    t.robots = json_int(j, "robots");
-    t.seed = json_u64(j, "seed");
-    t.duration_s = json_double(j, "duration_s", false);
-    t.throughput = json_int(j, "throughput");
-    t.poe_task = json_double(j, "poe_task", true);
-    t.poe_avg = json_double(j, "poe_avg", true);
-    t.collisions_node = json_int(j, "collisions_node");
-    t.collisions_edge = json_int(j, "collisions_edge");
-    t.collisions_crossing = json_int(j, "collisions_crossing");
-    t.deadlocks_detected = json_int(j, "deadlocks_detected");
-    t.deadlocks_resolved = json_int(j, "deadlocks_resolved");
-    t.longest_stuck_s = json_double(j, "longest_stuck_s", false);
-    t.robots_stuck_at_end = json_int(j, "robots_stuck_at_end");
-    t.plan_us_p50 = json_double(j, "plan_us_p50", false);
-    t.plan_us_p95 = json_double(j, "plan_us_p95", false);
-    t.wall_s = json_double(j, "wall_s", false);
+    for (const TrialField& f : kTrialFields) {
+      const std::string key(f.name);
+      switch (f.type) {
+        case FieldType::kText:
+          t.*f.text = json_string(j, key.c_str());
+          break;
+        case FieldType::kCount:
+          t.*f.count = json_int(j, key.c_str());
+          break;
+        case FieldType::kSeed:
+          t.*f.seed = json_u64(j, key.c_str());
+          break;
+        case FieldType::kNumber:
+        case FieldType::kRatio:
+          t.*f.number = json_double(j, key.c_str(), f.type == FieldType::kRatio);
+          break;
+      }
+    }
   } catch (const Error& e) {
     throw Error(fmt::format("{}: {}", source, e.what()));
   }

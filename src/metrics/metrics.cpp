@@ -48,6 +48,11 @@ nlohmann::ordered_json summary_json(const RunMetrics& m, bool timing) {
   j["longest_stuck_s"] = m.longest_stuck_s;
   j["robots_stuck_at_end"] = m.robots_stuck_at_end;
   j["deadlocks"] = {{"detected", m.deadlocks_detected}, {"resolved", m.deadlocks_resolved}};
+  j["longest_task_s"] = m.longest_task_s;
+  j["longest_task_x_optimal"] = m.longest_task_x_optimal;
+  j["oldest_open_task_s"] = m.oldest_open_task_s;
+  j["tasks_open_over_600s"] = m.tasks_open_over_600s;
+  j["task_p95_s"] = m.task_p95_s;
   return j;
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/metrics/liveness.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/connectivity.hpp"
 #include "mrpp/routing/route_search.hpp"
@@ -17,8 +18,6 @@
 namespace mrpp::sim {
 
 namespace {
-
-constexpr double kStuckAtEndS = 300.0;
 
 // Appends `item` to a JSON list under construction, with a comma before all but the first.
 // (Not `s += (i ? "," : "") + item`: GCC 12 warns falsely about that with -Wrestrict.)
@@ -94,6 +93,7 @@ class Simulation {
   double waiting_total_ = 0.0;
   std::vector<planning::RobotView> views_;
   bool any_idle_ = false;
+  std::unique_ptr<metrics::LivenessTracker> live_;  // task age and progress toward goals
 };
 
 void Simulation::validate_and_place() {
@@ -137,6 +137,10 @@ void Simulation::validate_and_place() {
     }
     robots_[i].profile_class = cls;
   }
+  std::vector<metrics::LivenessTracker::RobotInfo> live;
+  for (const Robot& r : robots_)
+    live.push_back({&classes_[r.profile_class].permissions, r.spec->profile.speed});
+  live_ = std::make_unique<metrics::LivenessTracker>(m_, std::move(live));
 
   hold_count_.assign(n_nodes, 0);
   edge_occ_.assign(m_.edge_count(), 0);
@@ -203,6 +207,7 @@ void Simulation::assign_task(Robot& r, double t) {
   r.executed = 0.0;
   r.planned = false;
   trace_.task(t, rname(r), nname(r.goal), nname(r.at), r.optimal);
+  live_->task_given(static_cast<std::size_t>(&r - robots_.data()), t, r.at, r.goal);
 }
 
 RobotId Simulation::other_holder(NodeId n, const Robot& self) const {
@@ -233,7 +238,6 @@ void Simulation::clear_idle(Robot& r, double t) {
   r.idle = false;
   const double stuck = t - r.idle_since;
   waiting_total_ += stuck;
-  met_.longest_stuck_s = std::max(met_.longest_stuck_s, stuck);
 }
 
 void Simulation::try_depart(Robot& r, double t) {
@@ -300,8 +304,11 @@ void Simulation::arrive(Robot& r, double t) {
   r.edge = kNoEdge;
   trace_.arrive(t, rname(r), nname(r.at));
   met_.sim_events += 1;
+  const std::size_t id = static_cast<std::size_t>(&r - robots_.data());
+  live_->arrived(id, t, r.at);
   if (r.at == r.goal) {
     trace_.complete(t, rname(r), nname(r.goal), r.executed, r.optimal);
+    live_->task_completed(id, t);
     completed_.push_back({t, r.executed, r.optimal});
     ++r.tasks;
     r.path.clear();
@@ -425,7 +432,7 @@ void Simulation::plan_instance(double t) {
     if (!r.path.empty()) r.planned = true;
   }
   met_.deadlocks_detected += static_cast<int>(plan.deadlocks.size());
-  for (const auto& d : plan.deadlocks) met_.deadlocks_resolved += d.resolution.empty() ? 0 : 1;
+  for (const auto& d : plan.deadlocks) live_->deadlock(t, d.robots);
   if (trace_.enabled()) trace_.plan(t, plan_fields(plan, wall_us));
   any_idle_ = false;
   for (Robot& r : robots_) {
@@ -461,10 +468,8 @@ SimulationResult Simulation::run() {
     plan_instance(t);
     last_plan = t;
   }
-  for (Robot& r : robots_) {
-    if (r.idle && cfg_.duration - r.idle_since > kStuckAtEndS) ++met_.robots_stuck_at_end;
-    clear_idle(r, cfg_.duration);
-  }
+  for (Robot& r : robots_) clear_idle(r, cfg_.duration);
+  live_->finish(cfg_.duration, met_);
 
   met_.duration_s = cfg_.duration;
   metrics::compute_task_metrics(completed_, cfg_.duration, met_);

@@ -302,10 +302,12 @@ TEST_F(CliOutputs, ExperimentStagesPrivatelyAndCommitsOneSet) {
   fs::create_directories(path("out/trials"));
   fs::create_directories(path("out/.mrpp-experiment-000000"));
   const std::string planted =
-      R"({"format":"mrpp-trial","version":1,"map":"polytunnel_farm","planner":"naive","robots":2,)"
+      R"({"format":"mrpp-trial","version":2,"map":"polytunnel_farm","planner":"naive","robots":2,)"
       R"("seed":99,"duration_s":30,"throughput":1000,"poe_task":1,"poe_avg":1,"collisions_node":0,)"
       R"("collisions_edge":0,"collisions_crossing":0,"deadlocks_detected":0,"deadlocks_resolved":0,)"
-      R"("longest_stuck_s":0,"robots_stuck_at_end":0,"plan_us_p50":0,"plan_us_p95":0,"wall_s":0})";
+      R"("longest_stuck_s":0,"robots_stuck_at_end":0,"longest_task_s":0,"longest_task_x_optimal":0,)"
+      R"("oldest_open_task_s":0,"tasks_open_over_600s":0,"task_p95_s":0,"plan_us_p50":0,)"
+      R"("plan_us_p95":0,"wall_s":0})";
   std::ofstream(path("out/trials/planted.json")) << planted;
   std::ofstream(path("out/.mrpp-experiment-000000/planted.json")) << planted;
   std::ofstream(path("out/summary.md")) << "an old summary";

@@ -332,9 +332,9 @@ TEST(Summary, RunsStuckAtEndCountsTrialsWithAStuckRobot) {
   const Summary s = summarize(t);
   ASSERT_EQ(s.groups.size(), 2u);
   EXPECT_EQ(s.groups[0].planner, "naive");
-  EXPECT_EQ(s.groups[0].runs_stuck_at_end, 0);
+  EXPECT_EQ(s.groups[0].value("runs_stuck_at_end"), 0);
   EXPECT_EQ(s.groups[1].planner, "pbs");
-  EXPECT_EQ(s.groups[1].runs_stuck_at_end, 2);
+  EXPECT_EQ(s.groups[1].value("runs_stuck_at_end"), 2);
 
   const auto j = summary_to_json(s);
   ASSERT_EQ(j["groups"].size(), 2u);
@@ -344,11 +344,11 @@ TEST(Summary, RunsStuckAtEndCountsTrialsWithAStuckRobot) {
 
   // summary.md: the column follows "Longest stuck (s)" in the per-group table.
   const std::string md = render_summary_md(s);
-  EXPECT_NE(md.find("| Deadlocks det/res | Longest stuck (s) | Runs stuck at end | Plan p50"),
+  EXPECT_NE(md.find("| Deadlocks det/res | Longest stuck (s) | Runs stuck at end | Longest task"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| 0/0 | 700.3 | 2 | 100 / 400 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 0/0 | 0.0 | 0 | 100 / 400 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0/0 | 700.3 | 2 | 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0/0 | 0.0 | 0 | 0 |"), std::string::npos) << md;
 }
 
 TEST(Summary, MarkdownHasTableTwoInPaperOrderBesideThePaper) {
@@ -398,12 +398,30 @@ TEST(Summary, JsonSchemaKeys) {
                              "collisions_naive", "collisions_other", "deadlocks_detected",
                              "deadlocks_resolved", "collision_trials", "unresolved_trials"}));
   ASSERT_EQ(j["groups"].size(), 2u);
-  EXPECT_EQ(keys(j["groups"][0]),
-            (std::set<std::string>{"map", "planner", "label", "robots", "seeds", "throughput",
-                                   "poe_avg", "poe_task", "duration_s", "collisions_node",
-                                   "collisions_edge", "collisions_crossing", "deadlocks_detected",
-                                   "deadlocks_resolved", "longest_stuck_s", "runs_stuck_at_end",
-                                   "plan_us_p50", "plan_us_p95", "wall_s"}));
+  EXPECT_EQ(keys(j["groups"][0]), (std::set<std::string>{"map",
+                                                         "planner",
+                                                         "label",
+                                                         "robots",
+                                                         "seeds",
+                                                         "throughput",
+                                                         "poe_avg",
+                                                         "poe_task",
+                                                         "duration_s",
+                                                         "collisions_node",
+                                                         "collisions_edge",
+                                                         "collisions_crossing",
+                                                         "deadlocks_detected",
+                                                         "deadlocks_resolved",
+                                                         "longest_stuck_s",
+                                                         "runs_stuck_at_end",
+                                                         "longest_task_s",
+                                                         "longest_task_x_optimal",
+                                                         "oldest_open_task_s",
+                                                         "tasks_open_over_600s",
+                                                         "task_p95_s",
+                                                         "plan_us_p50",
+                                                         "plan_us_p95",
+                                                         "wall_s"}));
   EXPECT_EQ(keys(j["groups"][0]["throughput"]),
             (std::set<std::string>{"n", "mean", "sd", "ci95", "min", "max", "median"}));
   ASSERT_EQ(j["table2"].size(), 1u);

@@ -45,6 +45,11 @@ TrialResult sample_trial() {
   t.deadlocks_resolved = 3;
   t.longest_stuck_s = 87.25;
   t.robots_stuck_at_end = 5;
+  t.longest_task_s = 1500.5;
+  t.longest_task_x_optimal = 6.25;
+  t.oldest_open_task_s = 700.125;
+  t.tasks_open_over_600s = 2;
+  t.task_p95_s = 900.75;
   t.plan_us_p50 = 212.5;
   t.plan_us_p95 = 1833.0;
   t.wall_s = 12.75;
@@ -59,32 +64,27 @@ void expect_same_double(double a, double b) {
   }
 }
 
+// Every field of the table, so a new field is compared without touching this test.
 void expect_equal(const TrialResult& a, const TrialResult& b) {
-  EXPECT_EQ(a.map, b.map);
-  EXPECT_EQ(a.planner, b.planner);
-  EXPECT_EQ(a.robots, b.robots);
-  EXPECT_EQ(a.seed, b.seed);
-  expect_same_double(a.duration_s, b.duration_s);
-  EXPECT_EQ(a.throughput, b.throughput);
-  expect_same_double(a.poe_task, b.poe_task);
-  expect_same_double(a.poe_avg, b.poe_avg);
-  EXPECT_EQ(a.collisions_node, b.collisions_node);
-  EXPECT_EQ(a.collisions_edge, b.collisions_edge);
-  EXPECT_EQ(a.collisions_crossing, b.collisions_crossing);
-  EXPECT_EQ(a.deadlocks_detected, b.deadlocks_detected);
-  EXPECT_EQ(a.deadlocks_resolved, b.deadlocks_resolved);
-  expect_same_double(a.longest_stuck_s, b.longest_stuck_s);
-  EXPECT_EQ(a.robots_stuck_at_end, b.robots_stuck_at_end);
-  expect_same_double(a.plan_us_p50, b.plan_us_p50);
-  expect_same_double(a.plan_us_p95, b.plan_us_p95);
-  expect_same_double(a.wall_s, b.wall_s);
+  for (const TrialField& f : kTrialFields) {
+    SCOPED_TRACE(std::string(f.name));
+    if (f.type == FieldType::kText) {
+      EXPECT_EQ(a.*f.text, b.*f.text);
+    } else if (f.type == FieldType::kSeed) {
+      EXPECT_EQ(a.*f.seed, b.*f.seed);
+    } else {
+      expect_same_double(f.value(a), f.value(b));
+    }
+  }
 }
 
 const std::string kHeader =
     "map,planner,robots,seed,duration_s,throughput,poe_task,poe_avg,collisions_node,"
     "collisions_edge,collisions_crossing,deadlocks_detected,deadlocks_resolved,longest_stuck_s,"
-    "robots_stuck_at_end,plan_us_p50,plan_us_p95,wall_s";
-const std::string kGoodRow = "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5";
+    "robots_stuck_at_end,longest_task_s,longest_task_x_optimal,oldest_open_task_s,"
+    "tasks_open_over_600s,task_p95_s,plan_us_p50,plan_us_p95,wall_s";
+const std::string kGoodRow =
+    "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5";
 
 std::string csv_error(const std::string& text) {
   std::istringstream in(text);
@@ -112,7 +112,7 @@ TEST(TrialsCsv, HeaderIsTheDocumentedColumnsInOrder) {
   std::ostringstream out;
   write_trials_csv(out, {});
   EXPECT_EQ(out.str(), kHeader + "\n");
-  EXPECT_EQ(kTrialColumns.size(), 18u);
+  EXPECT_EQ(kTrialColumns.size(), 23u);
 }
 
 TEST(TrialsCsv, RoundTripKeepsEveryFieldExactly) {
@@ -137,8 +137,9 @@ TEST(TrialsCsv, RoundTripKeepsEveryFieldExactly) {
   expect_equal(back[1], trials[1]);
   EXPECT_NE(out.str().find("\"farm, \"\"north\"\" block\""), std::string::npos);
   EXPECT_NE(out.str().find(",nan,nan,"), std::string::npos);
-  // robots_stuck_at_end is written as an integer right after longest_stuck_s.
-  EXPECT_NE(out.str().find(",87.25,5,212.5,"), std::string::npos) << out.str();
+  // robots_stuck_at_end and tasks_open_over_600s are written as integers.
+  EXPECT_NE(out.str().find(",87.25,5,1500.5,6.25,700.125,2,900.75,212.5,"), std::string::npos)
+      << out.str();
 }
 
 TEST(TrialsCsv, AcceptsCrLfBlankLinesAndByteOrderMark) {
@@ -167,44 +168,57 @@ TEST(TrialsCsv, EmptyFileIsAnError) {
 
 TEST(TrialsCsv, WrongColumnCountNamesTheLine) {
   EXPECT_EQ(csv_error(kHeader + "\n" + kGoodRow + "\nm,pbs,5,1\n"),
-            "t.csv: line 3: expected 18 columns, found 4");
+            "t.csv: line 3: expected 23 columns, found 4");
   EXPECT_EQ(csv_error(kHeader + "\n" + kGoodRow + ",extra\n"),
-            "t.csv: line 2: expected 18 columns, found 19");
+            "t.csv: line 2: expected 23 columns, found 24");
 }
 
 TEST(TrialsCsv, NonNumbersNameLineAndColumn) {
   auto with = [](const std::string& row) { return kHeader + "\n" + row + "\n"; };
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,abc,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
+  EXPECT_EQ(csv_error(with(
+                "m,pbs,5,1,3600,abc,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
             "t.csv: line 2: column 'throughput': 'abc' is not an integer");
-  EXPECT_EQ(csv_error(with("m,pbs,5.5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
+  EXPECT_EQ(csv_error(with(
+                "m,pbs,5.5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
             "t.csv: line 2: column 'robots': '5.5' is not an integer");
-  EXPECT_EQ(csv_error(with("m,pbs,5,-1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
+  EXPECT_EQ(csv_error(with(
+                "m,pbs,5,-1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
             "t.csv: line 2: column 'seed': '-1' is not an unsigned integer");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2x,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
+  EXPECT_EQ(csv_error(with(
+                "m,pbs,5,1,3600,50,1.2x,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
             "t.csv: line 2: column 'poe_task': '1.2x' is not a number");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,")),
-            "t.csv: line 2: column 'wall_s': '' is not a number");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1, 3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
+  EXPECT_EQ(
+      csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,")),
+      "t.csv: line 2: column 'wall_s': '' is not a number");
+  EXPECT_EQ(csv_error(with(
+                "m,pbs,5,1, 3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
             "t.csv: line 2: column 'duration_s': ' 3600' is not a number");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,1.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with(
+                "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,1.5,400,2.5,300,1,350.5,200,900,3.5")),
             "t.csv: line 2: column 'robots_stuck_at_end': '1.5' is not an integer");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,,200,900,3.5")),
-            "t.csv: line 2: column 'robots_stuck_at_end': '' is not an integer");
+  EXPECT_EQ(
+      csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,,400,2.5,300,1,350.5,200,900,3.5")),
+      "t.csv: line 2: column 'robots_stuck_at_end': '' is not an integer");
 }
 
 TEST(TrialsCsv, OutOfRangeValuesAreErrors) {
   auto with = [](const std::string& row) { return kHeader + "\n" + row + "\n"; };
-  EXPECT_EQ(csv_error(with("m,pbs,0,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
-            "t.csv: line 2: robots must be >= 1, got 0");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,-2,0,1,1,10.5,2,200,900,3.5")),
+  EXPECT_EQ(
+      csv_error(with("m,pbs,0,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
+      "t.csv: line 2: robots must be >= 1, got 0");
+  EXPECT_EQ(csv_error(with(
+                "m,pbs,5,1,3600,50,1.2,1.1,0,-2,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
             "t.csv: line 2: collisions_edge must be >= 0, got -2");
-  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,-1,200,900,3.5")),
+  EXPECT_EQ(csv_error(with(
+                "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,-1,400,2.5,300,1,350.5,200,900,3.5")),
             "t.csv: line 2: robots_stuck_at_end must be >= 0, got -1");
-  EXPECT_NE(csv_error(with("m,pbs,5,1,inf,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5"))
-                .find("t.csv: line 2: duration_s must be a positive number"),
-            std::string::npos);
-  EXPECT_EQ(csv_error(with(",pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,200,900,3.5")),
-            "t.csv: line 2: map must not be empty");
+  EXPECT_NE(
+      csv_error(with("m,pbs,5,1,inf,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5"))
+          .find("t.csv: line 2: duration_s must be a positive number"),
+      std::string::npos);
+  EXPECT_EQ(
+      csv_error(with(",pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
+      "t.csv: line 2: map must not be empty");
 }
 
 TEST(TrialsCsv, BadQuotingIsAnError) {
@@ -230,7 +244,7 @@ TEST(TrialJson, KeysAreFormatVersionAndTheCsvColumns) {
   for (auto c : kTrialColumns) expected.insert(std::string(c));
   EXPECT_EQ(keys, expected);
   EXPECT_EQ(j["format"], "mrpp-trial");
-  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["version"], 2);
   EXPECT_TRUE(j["robots"].is_number_integer());
   EXPECT_TRUE(j["seed"].is_number_unsigned());
   EXPECT_EQ(j["poe_avg"], 1.1523);
@@ -283,8 +297,8 @@ TEST(TrialJson, StrictErrorsNameSourceAndKey) {
   j["format"] = "something-else";
   EXPECT_EQ(error(j), "runs/t1.json: key \"format\" must be \"mrpp-trial\"");
   j = sample_trial();
-  j["version"] = 2;
-  EXPECT_EQ(error(j), "runs/t1.json: unsupported version 2 (this mrpp reads version 1)");
+  j["version"] = 1;
+  EXPECT_EQ(error(j), "runs/t1.json: unsupported version 1 (this mrpp reads version 2)");
   j = sample_trial();
   j["throughput"] = -1;
   EXPECT_EQ(error(j), "runs/t1.json: throughput must be >= 0, got -1");
@@ -375,6 +389,42 @@ TEST(CollectTrials, BrokenFilesAndMissingInputsAreErrors) {
   // A file named on the command line must be a trial file.
   write_file(dir.path() / "spec.json", "{}");
   EXPECT_THROW(collect_trials({dir.path() / "spec.json"}), Error);
+}
+
+
+// ---- the field table -----------------------------------------------------------------------
+
+TEST(TrialFields, EachFieldHasOneMemberOfItsTypeAndAUniqueName) {
+  std::set<std::string_view> names, group_names;
+  for (const TrialField& f : kTrialFields) {
+    SCOPED_TRACE(std::string(f.name));
+    EXPECT_TRUE(names.insert(f.name).second);
+    EXPECT_TRUE(group_names.insert(f.group_name).second);
+    EXPECT_FALSE(f.description.empty());
+    const int set =
+        (f.text != nullptr) + (f.count != nullptr) + (f.seed != nullptr) + (f.number != nullptr);
+    EXPECT_EQ(set, 1);
+    EXPECT_EQ(f.text != nullptr, f.type == FieldType::kText);
+    EXPECT_EQ(f.count != nullptr, f.type == FieldType::kCount);
+    EXPECT_EQ(f.seed != nullptr, f.type == FieldType::kSeed);
+    EXPECT_EQ(find_trial_field(f.name), &f);
+  }
+  EXPECT_EQ(find_trial_field("no_such_field"), nullptr);
+}
+
+TEST(TrialFields, TaskAgeFieldsAreCheckedLikeTheOthers) {
+  TrialResult t = sample_trial();
+  t.tasks_open_over_600s = -1;
+  EXPECT_THROW(validate_trial(t, "x"), Error);
+  t = sample_trial();
+  t.oldest_open_task_s = std::numeric_limits<double>::infinity();
+  try {
+    validate_trial(t, "x");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "x: oldest_open_task_s must be a non-negative number, got inf");
+  }
 }
 
 }  // namespace

@@ -49,26 +49,29 @@ Stat describe(std::span<const double> values);
 
 // ---- the summary ---------------------------------------------------------------------------
 
+/// One trial field combined over a group's trials, as its TrialField::aggregation says.
+struct GroupValue {
+  const TrialField* field = nullptr;
+  Stat stat;     ///< kMeanCi fields
+  double value;  ///< the other aggregations (an integer when field->integer_aggregate())
+};
+
 /// All trials of one (map, planner, fleet size).
 struct GroupSummary {
   std::string map;
   std::string planner;  ///< registry name
   int robots = 0;
   std::vector<std::uint64_t> seeds;  ///< sorted
-  Stat throughput;                   ///< tasks per trial
+  /// Every non-key field of kTrialFields, in its order.
+  std::vector<GroupValue> values;
+  /// The paper's statistics, for Table II (also in `values`).
+  Stat throughput;  ///< tasks per trial
   Stat poe_avg;
   Stat poe_task;
-  double duration_s = 0.0;       ///< mean trial length, seconds
-  int collisions_node = 0;       ///< summed over the group's trials
-  int collisions_edge = 0;       ///< summed
-  int collisions_crossing = 0;   ///< summed
-  int deadlocks_detected = 0;    ///< summed
-  int deadlocks_resolved = 0;    ///< summed
-  double longest_stuck_s = 0.0;  ///< max over trials, seconds
-  int runs_stuck_at_end = 0;     ///< trials with robots_stuck_at_end > 0
-  double plan_us_p50 = 0.0;      ///< mean over trials of the per-trial median, microseconds
-  double plan_us_p95 = 0.0;      ///< max over trials of the per-trial p95, microseconds
-  double wall_s = 0.0;           ///< summed wall-clock simulation time, seconds
+
+  /// The aggregate whose TrialField::group_name is `name` ("runs_stuck_at_end", "wall_s");
+  /// throws mrpp::Error for an unknown name or a kMeanCi field.
+  double value(std::string_view name) const;
 };
 
 /// How a Table II cell was computed.

@@ -24,9 +24,16 @@ struct RunMetrics {
   double plan_us_p50 = 0.0, plan_us_p95 = 0.0, plan_us_max = 0.0;  ///< compute per instance
   double waiting_share = 0.0;  ///< share of robot-time spent standing with an unreached goal
   std::vector<int> tasks_per_robot;
-  double longest_stuck_s = 0.0;  ///< longest time any robot stood still with a goal
-  int robots_stuck_at_end = 0;   ///< robots standing still for over 300 s when the run ended
-  int deadlocks_detected = 0, deadlocks_resolved = 0;
+  // Liveness (mrpp/metrics/liveness.hpp has the definitions).
+  double longest_stuck_s = 0.0;  ///< longest time any robot had a goal and got no closer to it
+  int robots_stuck_at_end = 0;   ///< robots no closer to their goal for over 300 s at the end
+  int deadlocks_detected = 0;    ///< deadlocks the planner reported
+  int deadlocks_resolved = 0;    ///< of those, ones whose every robot progressed since
+  double longest_task_s = 0.0;   ///< longest completed task, given to completed
+  double longest_task_x_optimal = 0.0;  ///< that task's duration / its optimal (fastest) time
+  double oldest_open_task_s = 0.0;      ///< age of the oldest task still open at the end
+  int tasks_open_over_600s = 0;         ///< tasks open for over 600 s at the end
+  double task_p95_s = 0.0;              ///< 95th percentile (nearest rank) of completed tasks
   double duration_s = 0.0;
   double sim_events = 0;  ///< departures + arrivals applied
 
