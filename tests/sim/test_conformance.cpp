@@ -247,6 +247,22 @@ TEST_P(Conformance, ValidDeterministicTraces) {
     EXPECT_EQ(m.collisions_edge, report.metrics.collisions_edge);
     EXPECT_EQ(m.collisions_crossing, report.metrics.collisions_crossing);
     EXPECT_NEAR(m.poe_avg, report.metrics.poe_avg, 1e-9);
+    // Liveness: the summary carries it (so the validator compared it) and it agrees.
+    const auto summary =
+        nlohmann::json::parse(r.trace.substr(r.trace.rfind('\n', r.trace.size() - 2) + 1));
+    for (const char* key :
+         {"longest_stuck_s", "robots_stuck_at_end", "longest_task_s", "longest_task_x_optimal",
+          "oldest_open_task_s", "tasks_open_over_600s", "task_p95_s"})
+      EXPECT_TRUE(summary.contains(key)) << key;
+    EXPECT_NEAR(m.longest_stuck_s, report.metrics.longest_stuck_s, 1e-9);
+    EXPECT_EQ(m.robots_stuck_at_end, report.metrics.robots_stuck_at_end);
+    EXPECT_EQ(m.deadlocks_detected, report.metrics.deadlocks_detected);
+    EXPECT_EQ(m.deadlocks_resolved, report.metrics.deadlocks_resolved);
+    EXPECT_NEAR(m.longest_task_s, report.metrics.longest_task_s, 1e-9);
+    EXPECT_NEAR(m.longest_task_x_optimal, report.metrics.longest_task_x_optimal, 1e-9);
+    EXPECT_NEAR(m.oldest_open_task_s, report.metrics.oldest_open_task_s, 1e-9);
+    EXPECT_EQ(m.tasks_open_over_600s, report.metrics.tasks_open_over_600s);
+    EXPECT_NEAR(m.task_p95_s, report.metrics.task_p95_s, 1e-9);
     EXPECT_GE(report.metrics.tasks, s.robots);
     if (s.real) {
       EXPECT_GT(report.metrics.throughput, 0);

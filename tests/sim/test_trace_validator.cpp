@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "support/trace_validator.hpp"
 
 namespace {
@@ -595,6 +597,83 @@ TEST(TraceValidator, ThroughputCountsOnlyCompletionsWithinTheDuration) {
   EXPECT_TRUE(r.valid()) << r.describe();
   EXPECT_EQ(r.metrics.throughput, 2);
   EXPECT_EQ(r.metrics.completes, 3);
+}
+
+// ---- liveness --------------------------------------------------------------------------------
+
+/// `summary_line` with `extra`'s keys added (the liveness fields).
+std::string with_fields(const std::string& summary_line, const nlohmann::json& extra) {
+  nlohmann::json j = nlohmann::json::parse(summary_line);
+  for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
+  return j.dump();
+}
+
+TEST(TraceValidator, RecomputesTaskAgesOfTheValidRun) {
+  // Worked from valid_lines(): r0 a->d given at 0, done at 12; its fastest route is a-b (4 s)
+  // then b-d at 0.5 m/s (8 s), so 12 s: 1.0 x optimal. r1 c->f 0..8 and f->c 8..16, 8 s each
+  // (4 m at 0.5 m/s). Durations 12, 8, 8: longest 12, p95 (3rd of 3) 12. Nothing open at 20.
+  // Progress: r0 at 4 (b, 4 m left) and 12 (d); r1 at 8 and 16: the longest span is 8 s.
+  auto lines = valid_lines();
+  const TraceReport r = validate_trace(join(lines));
+  EXPECT_DOUBLE_EQ(r.metrics.longest_task_s, 12.0);
+  EXPECT_DOUBLE_EQ(r.metrics.longest_task_x_optimal, 1.0);
+  EXPECT_DOUBLE_EQ(r.metrics.task_p95_s, 12.0);
+  EXPECT_EQ(r.metrics.oldest_open_task_s, 0.0);
+  EXPECT_EQ(r.metrics.tasks_open_over_600s, 0);
+  EXPECT_DOUBLE_EQ(r.metrics.longest_stuck_s, 8.0);
+  EXPECT_EQ(r.metrics.robots_stuck_at_end, 0);
+
+  const nlohmann::json right{{"longest_task_s", 12},      {"longest_task_x_optimal", 1},
+                             {"task_p95_s", 12},          {"oldest_open_task_s", 0},
+                             {"tasks_open_over_600s", 0}, {"longest_stuck_s", 8},
+                             {"robots_stuck_at_end", 0}};
+  lines.back() = with_fields(lines.back(), right);
+  EXPECT_TRUE(validate_trace(join(lines)).valid()) << validate_trace(join(lines)).describe();
+  nlohmann::json wrong = right;
+  wrong["task_p95_s"] = 8;
+  lines.back() = with_fields(valid_lines().back(), wrong);
+  const TraceReport bad = validate_trace(join(lines));
+  EXPECT_TRUE(only(bad, "liveness"));
+  EXPECT_TRUE(bad.mentions("summary task_p95_s is 8, the trace gives 12")) << bad.describe();
+}
+
+TEST(TraceValidator, ShufflingIsNotProgressAndDeadlocksResolveOnProgress) {
+  // r0 gets d at a (8 m to go), reaches b at 4 (4 m: progress), goes back to a at 8 and to b
+  // again at 12 (4 m, no better than before: no progress). Plans at 1 and 5 report a deadlock of
+  // r0: the first is resolved by its progress at 4, the second never. At the end (20) r0 has
+  // made no progress for 16 s and its task is 20 s old.
+  const std::vector<std::string> lines{
+      header(),
+      R"({"type":"task","t":0,"robot":"r0","goal":"d","start":"a","optimal":8})",
+      R"({"type":"depart","t":0,"robot":"r0","from":"a","to":"b"})",
+      R"({"type":"plan","t":1,"deadlocks":[{"kind":"stall","resolution":"deferral","robots":["r0"]}]})",
+      R"({"type":"arrive","t":4,"robot":"r0","node":"b"})",
+      R"({"type":"depart","t":4,"robot":"r0","from":"b","to":"a"})",
+      R"({"type":"plan","t":5,"deadlocks":[{"kind":"stall","resolution":"deferral","robots":["r0"]}]})",
+      R"({"type":"arrive","t":8,"robot":"r0","node":"a"})",
+      R"({"type":"depart","t":8,"robot":"r0","from":"a","to":"b"})",
+      R"({"type":"arrive","t":12,"robot":"r0","node":"b"})",
+      with_fields(summary(0, 0, 0, 2), {{"longest_stuck_s", 16},
+                                        {"robots_stuck_at_end", 0},
+                                        {"deadlocks", {{"detected", 2}, {"resolved", 1}}},
+                                        {"longest_task_s", 0},
+                                        {"longest_task_x_optimal", 0},
+                                        {"oldest_open_task_s", 20},
+                                        {"tasks_open_over_600s", 0},
+                                        {"task_p95_s", 0}}),
+  };
+  const TraceReport r = validate_trace(join(lines));
+  EXPECT_TRUE(r.valid()) << r.describe();
+  EXPECT_DOUBLE_EQ(r.metrics.longest_stuck_s, 16.0);
+  EXPECT_EQ(r.metrics.deadlocks_detected, 2);
+  EXPECT_EQ(r.metrics.deadlocks_resolved, 1);
+  EXPECT_DOUBLE_EQ(r.metrics.oldest_open_task_s, 20.0);
+
+  auto claims_all = lines;
+  claims_all.back() =
+      with_fields(claims_all.back(), {{"deadlocks", {{"detected", 2}, {"resolved", 2}}}});
+  EXPECT_TRUE(validate_trace(join(claims_all))
+                  .mentions("summary deadlocks.resolved is 2, the trace gives 1"));
 }
 
 }  // namespace

@@ -40,6 +40,20 @@
 //  metrics:   throughput (complete events with t <= duration), poe_task (mean executed/optimal over
 //             them), poe_avg (sum executed / sum optimal), collisions and plan_calls (number of
 //             plan events) equal the summary's (1e-9 relative for the two POE values).
+//  liveness:  when the summary has them (the simulator always writes them), the task-age and
+//             progress fields equal the validator's own (1e-9 relative):
+//             a task lasts from its task event to its complete event; its optimal time is the
+//             fastest path from start to goal at length / min(robot speed, edge max_speed);
+//             longest_task_s (and longest_task_x_optimal, the first longest task's duration over
+//             its optimal time), task_p95_s (nearest rank over completed tasks), and at the
+//             header's duration oldest_open_task_s and tasks_open_over_600s (age > 600 s).
+//             Progress: on each arrive, a robot with a task whose shortest path length from the
+//             node to its goal is below the best since the task (minus 1e-9 m) progresses.
+//             longest_stuck_s is the longest span without progress while having a task (from
+//             the task event, closed at the duration); robots_stuck_at_end counts robots with
+//             a task and no progress for over 300 s at the duration; deadlocks.detected counts
+//             the plan events' deadlocks and deadlocks.resolved those after which every listed
+//             robot progressed.
 //
 // Conflict counting (the simulator's rule, reproduced independently): conflicts are counted only
 // when a robot departs onto an edge u->v, against the state just before that depart (all earlier
@@ -81,6 +95,14 @@ struct TraceMetrics {
   int tasks = 0, departs = 0, arrives = 0, completes = 0;
   int collision_events_node = 0, collision_events_edge = 0, collision_events_crossing = 0;
   double last_t = 0.0;  ///< time of the last event
+  // Liveness (the `liveness` rule).
+  double longest_stuck_s = 0.0;
+  int robots_stuck_at_end = 0;
+  int deadlocks_detected = 0, deadlocks_resolved = 0;
+  double longest_task_s = 0.0, longest_task_x_optimal = 0.0;
+  double oldest_open_task_s = 0.0;
+  int tasks_open_over_600s = 0;
+  double task_p95_s = 0.0;
 
   int collisions() const { return collisions_node + collisions_edge + collisions_crossing; }
 };
@@ -240,9 +262,13 @@ class Checker {
     int goal = -1;
     bool has_task = false;
     double optimal = 0.0, executed = 0.0;
-    std::vector<char> allowed;  // per edge; empty: every edge
-    bool has_fragment = false;  // listed in some plan event's `fragments` yet
-    std::vector<int> fragment;  // the last one listed
+    std::vector<char> allowed;                // per edge; empty: every edge
+    bool has_fragment = false;                // listed in some plan event's `fragments` yet
+    double task_t = 0.0, optimal_time = 0.0;  // liveness
+    double best = 0.0, last_progress_t = 0.0;
+    std::vector<double> to_goal;       // per node: shortest path length to the goal
+    std::vector<std::size_t> pending;  // deadlocks waiting for this robot to progress
+    std::vector<int> fragment;         // the last one listed
     bool moving() const { return edge >= 0; }
   };
   struct LastDepart {
@@ -473,6 +499,43 @@ class Checker {
     return it->second[goal];
   }
 
+  /// Per node: the cheapest path cost to `goal` over the robot's edges, by length or by time
+  /// (length / min(robot speed, max_speed)).
+  std::vector<double> cost_to(const Robot& r, int goal, bool by_time) const {
+    std::vector<std::vector<int>> in(names_.size());
+    for (std::size_t e = 0; e < edges_.size(); ++e) {
+      if (r.allowed.empty() || r.allowed[e]) in[edges_[e].to].push_back(static_cast<int>(e));
+    }
+    std::vector<double> d(names_.size(), std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+    d[goal] = 0.0;
+    pq.emplace(0.0, goal);
+    while (!pq.empty()) {
+      auto [dv, v] = pq.top();
+      pq.pop();
+      if (dv > d[v]) continue;
+      for (int e : in[v]) {
+        const Edge& ed = edges_[e];
+        const double nd = dv + (by_time ? ed.length / std::min(r.speed, ed.max_speed) : ed.length);
+        if (nd < d[ed.from]) {
+          d[ed.from] = nd;
+          pq.emplace(nd, ed.from);
+        }
+      }
+    }
+    return d;
+  }
+  void progressed(Robot& r, double t) {
+    TraceMetrics& m = rep_.metrics;
+    longest_gap_ = std::max(longest_gap_, t - r.last_progress_t);
+    r.last_progress_t = t;
+    for (std::size_t d : r.pending) {
+      if (--deadlock_waiting_[d] == 0) ++m.deadlocks_resolved;
+    }
+    r.pending.clear();
+  }
+
   // ---- events --------------------------------------------------------------------------------
   void event(const nlohmann::json& j, const std::string& type) {
     double t = 0.0;
@@ -506,7 +569,7 @@ class Checker {
     return s.str();
   }
 
-  void task(const nlohmann::json& j, double) {
+  void task(const nlohmann::json& j, double t) {
     ++rep_.metrics.tasks;
     const int ri = robot_field(j, "task");
     const int goal = node_field(j, "goal", "task");
@@ -545,6 +608,11 @@ class Checker {
     r.has_task = true;
     r.optimal = optimal;
     r.executed = 0.0;
+    r.task_t = t;
+    r.last_progress_t = t;
+    r.to_goal = cost_to(r, goal, false);
+    r.best = r.to_goal[start];
+    r.optimal_time = cost_to(r, goal, true)[start];
   }
 
   void depart(const nlohmann::json& j, double t) {
@@ -640,6 +708,10 @@ class Checker {
     r.executed += e.length;
     r.at = node;
     r.edge = -1;
+    if (r.has_task && r.to_goal[node] < r.best - 1e-9) {
+      r.best = r.to_goal[node];
+      progressed(r, t);
+    }
   }
 
   void complete(const nlohmann::json& j, double t) {
@@ -676,6 +748,12 @@ class Checker {
       sum_opt_ += r.optimal;
       sum_ratio_ += r.executed / r.optimal;
     }
+    const double took = t - r.task_t;
+    durations_.push_back(took);
+    if (took > rep_.metrics.longest_task_s) {
+      rep_.metrics.longest_task_s = took;
+      rep_.metrics.longest_task_x_optimal = r.optimal_time > 0.0 ? took / r.optimal_time : 0.0;
+    }
     r.has_task = false;
     r.goal = -1;
   }
@@ -700,6 +778,26 @@ class Checker {
 
   void plan(const nlohmann::json& j) {
     ++rep_.metrics.plan_calls;
+    if (j.contains("deadlocks")) {
+      const auto& list = j["deadlocks"];
+      if (!list.is_array()) fail("format", "plan: 'deadlocks' is not a list");
+      for (const auto& d : list.is_array() ? list : nlohmann::json::array()) {
+        if (!d.is_object() || !d.contains("robots") || !d["robots"].is_array()) {
+          fail("format", "plan: a deadlock without a 'robots' list");
+          continue;
+        }
+        ++rep_.metrics.deadlocks_detected;
+        const std::size_t id = deadlock_waiting_.size();
+        deadlock_waiting_.push_back(0);
+        for (const auto& n : d["robots"]) {
+          const int ri = n.is_string() ? robot_of(n.get<std::string>(), "plan deadlocks") : -1;
+          if (ri < 0) continue;
+          robots_[ri].pending.push_back(id);
+          ++deadlock_waiting_[id];
+        }
+        if (deadlock_waiting_[id] == 0) ++rep_.metrics.deadlocks_resolved;
+      }
+    }
     if (j.contains("fragments")) {
       const auto& f = j["fragments"];
       if (!f.is_object()) {
@@ -814,6 +912,27 @@ class Checker {
     const int n = m.throughput;
     m.poe_task = n ? sum_ratio_ / n : 0.0;
     m.poe_avg = sum_opt_ > 0.0 ? sum_exec_ / sum_opt_ : 0.0;
+    // Called again at the end of run(): recompute, never accumulate.
+    m.longest_stuck_s = longest_gap_;
+    m.robots_stuck_at_end = m.tasks_open_over_600s = 0;
+    m.oldest_open_task_s = 0.0;
+    for (const Robot& r : robots_) {
+      if (!r.has_task) continue;
+      const double quiet = duration_ - r.last_progress_t;
+      m.longest_stuck_s = std::max(m.longest_stuck_s, quiet);
+      if (quiet > 300.0) ++m.robots_stuck_at_end;
+      const double age = duration_ - r.task_t;
+      m.oldest_open_task_s = std::max(m.oldest_open_task_s, age);
+      if (age > 600.0) ++m.tasks_open_over_600s;
+    }
+    std::vector<double> d = durations_;
+    std::sort(d.begin(), d.end());
+    if (!d.empty()) {
+      // Nearest rank: the ceil(0.95 n)-th smallest.
+      std::size_t k = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(d.size())));
+      k = std::min(std::max<std::size_t>(k, 1), d.size());
+      m.task_p95_s = d[k - 1];
+    }
   }
 
   void summary(const nlohmann::json& s) {
@@ -841,6 +960,36 @@ class Checker {
     real_field("poe_task", m.poe_task);
     real_field("poe_avg", m.poe_avg);
     int_field(s, "plan_calls", "plan_calls", m.plan_calls);
+    // Liveness, when the summary carries it.
+    auto live_real = [&](const char* key, double mine) {
+      if (!s.contains(key)) return;
+      double v = 0.0;
+      if (!number(s, key, v, "summary")) return;
+      if (!close(v, mine, 1e-9))
+        fail("liveness", std::string("summary ") + key + " is " + num_str(v) +
+                             ", the trace gives " + num_str(mine));
+    };
+    auto live_int = [&](const nlohmann::json& o, const char* key, const std::string& what,
+                        int mine) {
+      if (!o.contains(key)) return;
+      if (!o[key].is_number_integer()) {
+        fail("format", "summary has no integer '" + what + "'");
+      } else if (o[key].get<long long>() != mine) {
+        fail("liveness", "summary " + what + " is " + std::to_string(o[key].get<long long>()) +
+                             ", the trace gives " + std::to_string(mine));
+      }
+    };
+    live_real("longest_stuck_s", m.longest_stuck_s);
+    live_int(s, "robots_stuck_at_end", "robots_stuck_at_end", m.robots_stuck_at_end);
+    live_real("longest_task_s", m.longest_task_s);
+    live_real("longest_task_x_optimal", m.longest_task_x_optimal);
+    live_real("oldest_open_task_s", m.oldest_open_task_s);
+    live_int(s, "tasks_open_over_600s", "tasks_open_over_600s", m.tasks_open_over_600s);
+    live_real("task_p95_s", m.task_p95_s);
+    if (s.contains("deadlocks") && s["deadlocks"].is_object()) {
+      live_int(s["deadlocks"], "detected", "deadlocks.detected", m.deadlocks_detected);
+      live_int(s["deadlocks"], "resolved", "deadlocks.resolved", m.deadlocks_resolved);
+    }
     if (!s.contains("collisions") || !s["collisions"].is_object()) {
       fail("format", "summary has no 'collisions' object");
       return;
@@ -892,6 +1041,9 @@ class Checker {
   std::map<std::string, std::unordered_map<int, std::vector<double>>> dist_cache_;
   LastDepart last_depart_;
   double sum_exec_ = 0.0, sum_opt_ = 0.0, sum_ratio_ = 0.0;
+  std::vector<double> durations_;      // completed tasks, s
+  double longest_gap_ = 0.0;           // longest closed span without progress, s
+  std::vector<int> deadlock_waiting_;  // per deadlock: robots yet to progress
 };
 
 }  // namespace detail
