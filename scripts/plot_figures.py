@@ -39,7 +39,10 @@ T95 = [12.7062047, 4.3026527, 3.1824463, 2.7764451, 2.5705818, 2.4469119, 2.3646
        2.0452296, 2.0422725]
 Z95 = 1.959964
 
-REQUIRED = ["map", "planner", "robots", "seed", "duration_s", "throughput", "poe_avg"]
+# The columns the figures use and the type each must have; every other column of trials.csv
+# (the table in docs/experiments.md) is read too, typed by its values, for whoever extends this.
+REQUIRED = {"map": str, "planner": str, "robots": int, "seed": int, "duration_s": float,
+            "throughput": int, "poe_avg": float}
 FIGURES = ["fig_throughput_vs_poe", "fig_poe_distribution", "fig_throughput_vs_robots"]
 
 
@@ -63,7 +66,18 @@ def mean_ci(values):
     return m, t95(n - 1) * sd / math.sqrt(n)
 
 
+def typed(text):
+    """A CSV value as int, float (``nan`` included) or, failing both, the text itself."""
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
 def read_trials(path):
+    """Every row of trials.csv as a dict of all its columns (names from the header)."""
     try:
         f = open(path, newline="", encoding="utf-8-sig")
     except OSError as e:
@@ -76,18 +90,15 @@ def read_trials(path):
         trials = []
         for row in reader:
             line = reader.line_num
-            try:
-                trials.append({
-                    "map": row["map"],
-                    "planner": row["planner"],
-                    "robots": int(row["robots"]),
-                    "seed": int(row["seed"]),
-                    "duration_s": float(row["duration_s"]),
-                    "throughput": int(row["throughput"]),
-                    "poe_avg": float(row["poe_avg"]),
-                })
-            except (TypeError, ValueError) as e:
-                raise InputError("%s: line %d: %s" % (path, line, e))
+            if None in row or None in row.values():
+                raise InputError("%s: line %d: wrong number of columns" % (path, line))
+            trial = {k: typed(v) for k, v in row.items()}
+            for name, kind in REQUIRED.items():
+                try:
+                    trial[name] = kind(row[name])
+                except (TypeError, ValueError) as e:
+                    raise InputError("%s: line %d: column %s: %s" % (path, line, name, e))
+            trials.append(trial)
     if not trials:
         raise InputError("%s: no trials" % path)
     return trials

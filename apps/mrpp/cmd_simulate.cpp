@@ -45,10 +45,15 @@ void print_metrics(std::FILE* to, const sim::SimulationResult& r, const sim::Sim
   fmt::print(to, "POE task / avg       {:.3f} / {:.3f}\n", m.poe_task, m.poe_avg);
   fmt::print(to, "tasks per robot      {} to {}\n", tmin, tmax);
   fmt::print(to, "waiting share        {:.1f} %\n", 100.0 * m.waiting_share);
+  // Stuck: no closer to the goal (route distance) for 300 s; see docs/experiments.md, Liveness.
   fmt::print(to, "longest stuck        {:.1f} s ({} robots stuck at the end)\n", m.longest_stuck_s,
              m.robots_stuck_at_end);
-  fmt::print(to, "deadlocks            {} detected, {} robots moved aside\n", m.deadlocks_detected,
-             m.deadlocks_resolved);
+  fmt::print(to, "longest task         {:.1f} s ({:.1f} x optimal), p95 {:.1f} s\n",
+             m.longest_task_s, m.longest_task_x_optimal, m.task_p95_s);
+  fmt::print(to, "open at the end      oldest {:.1f} s, {} open over 600 s\n", m.oldest_open_task_s,
+             m.tasks_open_over_600s);
+  fmt::print(to, "deadlocks            {} detected, {} resolved (all its robots progressed)\n",
+             m.deadlocks_detected, m.deadlocks_resolved);
   fmt::print(to, "collisions           {} node, {} edge, {} crossing\n", m.collisions_node,
              m.collisions_edge, m.collisions_crossing);
   fmt::print(to, "planning instances   {} (p50 {:.0f} us, p95 {:.0f} us, max {:.0f} us)\n",

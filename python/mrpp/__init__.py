@@ -15,7 +15,8 @@ See docs/python.md.
 
 from . import _core
 from ._maps import Edge, Map, Node, Route, default_map, generate_polytunnel, load_map
-from ._runs import PlannerInfo, PlannerParam, experiment, planners, simulate, to_dataframe
+from ._runs import (PlannerInfo, PlannerParam, experiment, planners, simulate, to_dataframe,
+                    trial_fields)
 
 __version__: str = _core.__version__
 
@@ -49,6 +50,7 @@ __all__ = [
     "planners",
     "simulate",
     "to_dataframe",
+    "trial_fields",
 ]
 
 # help(mrpp.Map) and tracebacks show the public names.

@@ -264,6 +264,15 @@ def experiment(
     return [_trial_record(t, columns) for t in json.loads(text)]
 
 
+def trial_fields() -> list[dict[str, str]]:
+    """The fields of a trial record, in trials.csv column order: one dict each with ``name``,
+    ``type`` (text, count, seed, number, ratio), ``aggregation`` (how ``mrpp aggregate`` combines
+    a group's trials: key, mean_ci, mean, sum, max, trials_above_0), ``description`` and
+    ``group_name`` (the key in summary.json's groups). The same table the library writes
+    trials.csv, trial JSON and summaries from."""
+    return json.loads(_core.trial_fields())
+
+
 def to_dataframe(trials: Iterable[Mapping[str, Any]]) -> Any:
     """The trials of :func:`experiment` as a pandas DataFrame, one row per trial.
 

@@ -354,6 +354,22 @@ std::vector<std::string> trial_columns() {
   return {experiment::kTrialColumns.begin(), experiment::kTrialColumns.end()};
 }
 
+/// The trial record's table (experiment::kTrialFields) as JSON text: a list of
+/// {name, type, aggregation, description, group_name}.
+std::string trial_fields() {
+  static constexpr const char* kTypes[] = {"text", "count", "seed", "number", "ratio"};
+  static constexpr const char* kHow[] = {"key", "mean_ci", "mean", "sum", "max", "trials_above_0"};
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& f : experiment::kTrialFields) {
+    out.push_back({{"name", f.name},
+                   {"type", kTypes[static_cast<int>(f.type)]},
+                   {"aggregation", kHow[static_cast<int>(f.aggregation)]},
+                   {"description", f.description},
+                   {"group_name", f.group_name}});
+  }
+  return out.dump();
+}
+
 }  // namespace
 
 }  // namespace mrpp::python
@@ -447,6 +463,7 @@ PYBIND11_MODULE(_core, m) {
         py::arg("seeds"), py::arg("duration"), py::arg("speed"), py::arg("jobs"),
         py::arg("progress"));
   m.def("trial_columns", &trial_columns, "The trials.csv columns, in order.");
+  m.def("trial_fields", &trial_fields, "The trial record's fields as JSON text.");
   m.def("parse_number_list", &mrpp::experiment::parse_number_list, py::arg("text"), py::arg("what"),
         py::arg("min") = std::numeric_limits<std::int64_t>::min(),
         py::arg("max") = std::numeric_limits<std::int64_t>::max(),

@@ -2,12 +2,13 @@
 
 import csv
 import json
+import re
 import sys
 
 import pytest
 
 import mrpp
-from support import CLOCKHOUSE, cli, cli_error
+from support import CLOCKHOUSE, SOURCE_DIR, cli, cli_error
 
 TIMING = ("wall_s", "plan_us_p50", "plan_us_p95")
 
@@ -27,7 +28,7 @@ def test_experiment_trials_are_mrpp_trial_s(tmp_path):
         cli("trial", "--map", CLOCKHOUSE, "--planner", p, "--robots", r, "--seed", s,
             "--duration", 600, "--speed", 0.7, "--out", out)
         ref = json.loads(out.read_text())
-        assert (ref.pop("format"), ref.pop("version")) == ("mrpp-trial", 1)
+        assert (ref.pop("format"), ref.pop("version")) == ("mrpp-trial", 2)
         assert untimed(t) == untimed(ref)
         assert set(t) == set(ref)
     # The records' keys are the trials.csv columns, in order.
@@ -140,3 +141,21 @@ def test_pandas_is_needed_only_by_to_dataframe(monkeypatch):
     with pytest.raises(ImportError, match="needs pandas"):
         mrpp.to_dataframe([{"a": 1}])
     assert mrpp.experiment(None, "naive", 3, 1, duration=30, jobs=1)[0]["robots"] == 3
+
+
+def test_trial_fields_are_the_columns_and_the_documented_table():
+    fields = mrpp.trial_fields()
+    assert [f["name"] for f in fields] == mrpp._core.trial_columns()
+    for f in fields:
+        assert f["type"] in {"text", "count", "seed", "number", "ratio"}
+        assert f["aggregation"] in {"key", "mean_ci", "mean", "sum", "max", "trials_above_0"}
+        assert f["description"]
+    by_name = {f["name"]: f for f in fields}
+    assert by_name["robots_stuck_at_end"]["group_name"] == "runs_stuck_at_end"
+    assert by_name["oldest_open_task_s"]["aggregation"] == "max"
+    # docs/experiments.md lists the same columns, in the same order.
+    doc = (SOURCE_DIR / "docs/experiments.md").read_text()
+    table = doc.split("## trials.csv", 1)[1].split("\n\n")
+    rows = next(block for block in table if block.startswith("| Column |"))
+    documented = re.findall(r"^\| `([a-z0-9_]+)` \|", rows, re.M)
+    assert documented == [f["name"] for f in fields]

@@ -351,6 +351,44 @@ TEST(Summary, RunsStuckAtEndCountsTrialsWithAStuckRobot) {
   EXPECT_NE(md.find("| 0/0 | 0.0 | 0 | 0 |"), std::string::npos) << md;
 }
 
+TEST(Summary, TaskAgeFieldsAggregateAsTheTableSays) {
+  // Three seeds of one group: worst trial for the ages and counts, mean for the p95.
+  std::vector<TrialResult> t{trial("pbs", 5, 1, 50), trial("pbs", 5, 2, 40),
+                             trial("pbs", 5, 3, 45)};
+  const double oldest[] = {120.0, 1900.25, 640.0};
+  const int open[] = {0, 3, 1};
+  const double p95[] = {300.0, 600.0, 450.0};
+  const double longest[] = {800.0, 700.0, 2400.0};
+  const double ratio[] = {2.5, 9.5, 4.0};
+  for (int i = 0; i < 3; ++i) {
+    t[i].oldest_open_task_s = oldest[i];
+    t[i].tasks_open_over_600s = open[i];
+    t[i].task_p95_s = p95[i];
+    t[i].longest_task_s = longest[i];
+    t[i].longest_task_x_optimal = ratio[i];
+  }
+  const Summary s = summarize(t);
+  ASSERT_EQ(s.groups.size(), 1u);
+  const GroupSummary& g = s.groups[0];
+  EXPECT_EQ(g.value("oldest_open_task_s"), 1900.25);
+  EXPECT_EQ(g.value("tasks_open_over_600s"), 3.0);
+  EXPECT_DOUBLE_EQ(g.value("task_p95_s"), 450.0);
+  EXPECT_EQ(g.value("longest_task_s"), 2400.0);
+  EXPECT_EQ(g.value("longest_task_x_optimal"), 9.5);
+  EXPECT_THROW(g.value("throughput"), Error);  // a mean ± CI, not a single value
+  EXPECT_THROW(g.value("no_such_field"), Error);
+
+  const auto j = summary_to_json(s);
+  EXPECT_TRUE(j["groups"][0]["tasks_open_over_600s"].is_number_integer());
+  EXPECT_EQ(j["groups"][0]["oldest_open_task_s"], 1900.25);
+  const std::string md = render_summary_md(s);
+  EXPECT_NE(
+      md.find("| Longest task (s) | × optimal | Oldest open (s) | Open > 600 s | Task p95 (s) |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 2400 | 9.5 | 1900 | 3 | 450 |"), std::string::npos) << md;
+}
+
 TEST(Summary, MarkdownHasTableTwoInPaperOrderBesideThePaper) {
   std::vector<TrialResult> t;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
