@@ -391,7 +391,6 @@ TEST(CollectTrials, BrokenFilesAndMissingInputsAreErrors) {
   EXPECT_THROW(collect_trials({dir.path() / "spec.json"}), Error);
 }
 
-
 // ---- the field table -----------------------------------------------------------------------
 
 TEST(TrialFields, EachFieldHasOneMemberOfItsTypeAndAUniqueName) {
