@@ -52,8 +52,8 @@ Stat describe(std::span<const double> values);
 /// One trial field combined over a group's trials, as its TrialField::aggregation says.
 struct GroupValue {
   const TrialField* field = nullptr;
-  Stat stat;     ///< kMeanCi fields
-  double value;  ///< the other aggregations (an integer when field->integer_aggregate())
+  Stat stat;           ///< kMeanCi fields
+  double value = 0.0;  ///< the other aggregations (an integer when field->integer_aggregate())
 };
 
 /// All trials of one (map, planner, fleet size).
