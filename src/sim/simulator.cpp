@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/metrics/liveness.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/connectivity.hpp"
 #include "mrpp/routing/route_search.hpp"
@@ -19,7 +20,6 @@ namespace mrpp::sim {
 
 namespace {
 
-constexpr double kStuckAtEndS = 300.0;
 constexpr double kNotSo = -1.0;
 
 struct Robot {
@@ -105,6 +105,7 @@ class Simulation {
   bool any_idle_ = false;
   detail::NoiseModel noise_;
   NoiseMetrics noise_met_;
+  std::unique_ptr<metrics::LivenessTracker> live_;  // task age and progress toward goals
 };
 
 void Simulation::validate_and_place() {
@@ -130,6 +131,10 @@ void Simulation::validate_and_place() {
     robots_[i].spec = &cfg_.fleet[i];
     robots_[i].profile_class = coord_->class_index(static_cast<RobotId>(i));
   }
+  std::vector<metrics::LivenessTracker::RobotInfo> live;
+  for (const Robot& r : robots_)
+    live.push_back({&classes()[r.profile_class].permissions, r.spec->profile.speed});
+  live_ = std::make_unique<metrics::LivenessTracker>(m_, std::move(live));
 
   for (const auto& [name, when] : cfg_.noise.fail_at) {
     const auto it = std::find_if(cfg_.fleet.begin(), cfg_.fleet.end(),
@@ -204,6 +209,7 @@ void Simulation::assign_task(Robot& r, double t) {
   r.task_t = t;
   r.executed = 0.0;
   trace_.task(t, rname(r), nname(r.goal), nname(r.at), r.optimal);
+  live_->task_given(static_cast<std::size_t>(&r - robots_.data()), t, r.at, r.goal);
 }
 
 RobotId Simulation::other_holder(NodeId n, const Robot& self) const {
@@ -234,7 +240,6 @@ void Simulation::clear_idle(Robot& r, double t) {
   r.idle = false;
   const double stuck = t - r.idle_since;
   waiting_total_ += stuck;
-  met_.longest_stuck_s = std::max(met_.longest_stuck_s, stuck);
 }
 
 void Simulation::try_depart(Robot& r, double t) {
@@ -317,8 +322,11 @@ void Simulation::arrive(Robot& r, double t) {
   r.edge = kNoEdge;
   trace_.arrive(t, rname(r), nname(r.at));
   met_.sim_events += 1;
+  const std::size_t id = static_cast<std::size_t>(&r - robots_.data());
+  live_->arrived(id, t, r.at);
   if (r.at == r.goal) {
     trace_.complete(t, rname(r), nname(r.goal), r.executed, r.optimal);
+    live_->task_completed(id, t);
     completed_.push_back({t, r.executed, r.optimal});
     ++r.tasks;
     r.path.clear();
@@ -327,6 +335,7 @@ void Simulation::arrive(Robot& r, double t) {
       // Service at the goal: the next task comes when it is done (apply_noise_events).
       goal_of_[r.goal] = kNoRobot;
       r.goal = kNoNode;
+      coord_->clear_goal(static_cast<RobotId>(id));
       r.dwell_until = t + d;
       ++noise_met_.dwells;
       noise_met_.dwell_time_s += std::min(r.dwell_until, cfg_.duration) - t;
@@ -389,6 +398,8 @@ void Simulation::break_down(Robot& r, double t) {
     ++noise_met_.tasks_lost;
     goal_of_[r.goal] = kNoRobot;
     r.goal = kNoNode;
+    coord_->clear_goal(static_cast<RobotId>(id));
+    live_->task_lost(id);
   }
   r.path.clear();
   r.pos = 0;
@@ -469,7 +480,7 @@ void Simulation::plan_instance(double t) {
     robots_[i].pos = 0;
   }
   met_.deadlocks_detected += static_cast<int>(plan.deadlocks.size());
-  for (const auto& d : plan.deadlocks) met_.deadlocks_resolved += d.resolution.empty() ? 0 : 1;
+  for (const auto& d : plan.deadlocks) live_->deadlock(t, d.robots);
   any_idle_ = false;
   for (Robot& r : robots_) {
     if (!r.moving()) try_depart(r, t);
@@ -508,10 +519,10 @@ SimulationResult Simulation::run() {
     last_plan = t;
   }
   for (Robot& r : robots_) {
-    if (r.idle && cfg_.duration - r.idle_since > kStuckAtEndS) ++met_.robots_stuck_at_end;
     clear_idle(r, cfg_.duration);
     note_wait(r, cfg_.duration, kNoRobot);
   }
+  live_->finish(cfg_.duration, met_);
 
   met_.duration_s = cfg_.duration;
   metrics::compute_task_metrics(completed_, cfg_.duration, met_);
