@@ -239,8 +239,10 @@ def test_plan_releases_the_gil():
 
     def worker():
         span["start"] = time.perf_counter()
-        for k in range(20):  # the robots stand still: every instance plans them all again
+        k = 0  # the robots stand still: every instance plans them all again
+        while k < 20 or time.perf_counter() - span["start"] < 0.3:  # long enough to sample
             coord.plan(k)
+            k += 1
         span["end"] = time.perf_counter()
 
     t = threading.Thread(target=worker)
@@ -250,5 +252,4 @@ def test_plan_releases_the_gil():
     t.join()
     a, b = span["start"], span["end"]
     lo, hi = a + 0.4 * (b - a), a + 0.6 * (b - a)
-    assert b - a > 0.05, "the instances must take long enough to see the main thread run"
     assert sum(lo <= s <= hi for s in samples) > 100
