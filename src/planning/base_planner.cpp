@@ -15,7 +15,13 @@ Plan BasePlanner::plan(const PlanningContext& ctx) {
   const DeferralResolver::DesiredRoute desired = [this](const RobotView& r) {
     return empty_map_route(r);
   };
-  deferral_.update(ctx, holder_, *search_, desired, effective_, deferral_reserved_, plan);
+  DeferralResult deferred = deferral_.update(ctx, holder_, *search_, desired);
+  effective_ = std::move(deferred.effective);
+  deferral_reserved_ = std::move(deferred.reserved);
+  for (auto& [id, path] : deferred.paths) plan.paths[id] = std::move(path);
+  plan.deadlocks = std::move(deferred.deadlocks);
+  plan.deferrals = std::move(deferred.deferrals);
+  plan.prioritised = std::move(deferred.prioritised);
   const PlanningContext effective{ctx.map, ctx.time, effective_};
   ctx_ = &effective;
   pieces_ready_ = sealed_ready_ = false;  // the reserved nodes are known only now

@@ -28,6 +28,28 @@ std::vector<ParamSpec> deferral_param_specs(bool reserve_way_default) {
        "60",
        "s at most a deferred robot holds its side node",
        {}},
+      {"defer_memory_s",
+       ParamType::kDouble,
+       "300",
+       "s a deferral is remembered: the robot is not sent back to the node it was sent from",
+       {}},
+      {"defer_root_blocker",
+       ParamType::kBool,
+       "false",
+       "send aside the robot whose move frees the most waiting robots (false: the one with the "
+       "nearest side node)",
+       {}},
+      {"defer_never_deeper",
+       ParamType::kBool,
+       "false",
+       "never send a robot deeper into the dead-end row it stands in, unless its goal lies there",
+       {}},
+      {"defer_off_all_ways",
+       ParamType::kBool,
+       "true",
+       "a robot sent aside never parks on any waiting robot's way (false: if it must, only off "
+       "the deadlocked robots' ways)",
+       {}},
       {"reserve_way",
        ParamType::kBool,
        reserve_way_default ? "true" : "false",
@@ -43,7 +65,31 @@ DeferralParams deferral_params_from(const ParamValues& v) {
   p.stall_timeout_s = v.get_double("stall_timeout_s");
   p.hold_max_s = v.get_double("hold_max_s");
   p.reserve_way = v.get_bool("reserve_way");
+  p.memory_s = v.get_double("defer_memory_s");
+  p.keep_off_all_ways = v.get_bool("defer_off_all_ways");
+  p.root_blocker = v.get_bool("defer_root_blocker");
+  p.never_deeper = v.get_bool("defer_never_deeper");
   return p;
+}
+
+void DeferralResolver::index_dead_ends(const map::Map& m) {
+  indexed_for_ = &m;
+  dead_end_of_.assign(m.node_count(), -1);
+  dead_end_depth_.assign(m.node_count(), 0);
+  int rows = 0;
+  for (const map::Corridor& c : m.corridors()) {
+    // A corridor bounded by its own node at one end (and a branching node at the other) is a
+    // dead-end row; the branching end is its mouth.
+    const bool dead_a = c.end_a == c.nodes.front() && m.undirected_degree(c.end_a) <= 1;
+    const bool dead_b = c.end_b == c.nodes.back() && m.undirected_degree(c.end_b) <= 1;
+    if (dead_a == dead_b) continue;  // a through corridor, a loop, or the whole map one chain
+    const int row = rows++;
+    for (std::size_t k = 0; k < c.nodes.size(); ++k) {
+      const std::size_t from_mouth = dead_b ? k : c.nodes.size() - 1 - k;
+      dead_end_of_[c.nodes[k]] = row;
+      dead_end_depth_[c.nodes[k]] = static_cast<int>(from_mouth) + 1;
+    }
+  }
 }
 
 std::span<const NodeId> DeferralResolver::desired_route(const RobotView& r) {
@@ -54,12 +100,59 @@ std::span<const NodeId> DeferralResolver::desired_route(const RobotView& r) {
   return desired_[r.id];
 }
 
-NodeId DeferralResolver::find_side_node(const RobotView& r, const std::vector<RobotId>& holder,
-                                        const routing::NodeSet& avoid, const PlanningContext& ctx,
-                                        double& distance) {
+double DeferralResolver::idle_for(const RobotView& r) const {
+  if (r.moving() || r.goal == kNoNode || r.goal == r.at || is_deferred(r.id)) return -1.0;
+  return ctx_->time - r.idle_since;
+}
+
+bool DeferralResolver::deeper_in_own_dead_end(const RobotView& r, NodeId n) const {
+  const int row = dead_end_of_[r.at];
+  if (!params_.never_deeper) return false;
+  if (row < 0 || dead_end_of_[n] != row) return false;
+  if (r.goal != kNoNode && dead_end_of_[r.goal] == row) return false;
+  return dead_end_depth_[n] > dead_end_depth_[r.at];
+}
+
+bool DeferralResolver::recently_left(const RobotView& r, NodeId n) const {
+  if (r.id >= history_.size()) return false;
+  for (const Sent& s : history_[r.id]) {
+    if (ctx_->time - s.at > params_.memory_s) continue;
+    if (s.from == n || (s.from == r.at && s.to == n) || (s.to == r.at && s.from == n)) return true;
+  }
+  return false;
+}
+
+std::pair<int, int> DeferralResolver::frees(RobotId r) const {
+  // Who waits for r (direct), and who waits for r or for someone waiting for r (reverse
+  // reachability in the wait-for graph).
+  const std::size_t n = waits_.size();
+  auto waits_for = [&](RobotId w, RobotId x) {
+    return std::find(waits_[w].begin(), waits_[w].end(), x) != waits_[w].end();
+  };
+  int direct = 0;
+  for (RobotId w = 0; w < n; ++w) direct += waits_for(w, r);
+  std::vector<char> seen(n, 0);
+  std::vector<RobotId> todo{r};
+  seen[r] = 1;
+  int through = 0;
+  while (!todo.empty()) {
+    const RobotId x = todo.back();
+    todo.pop_back();
+    for (RobotId w = 0; w < n; ++w) {
+      if (seen[w] || !waits_for(w, x)) continue;
+      seen[w] = 1;
+      ++through;
+      todo.push_back(w);
+    }
+  }
+  return {direct, through};
+}
+
+DeferralResolver::SideNode DeferralResolver::find_side_node(const RobotView& r) {
   // Dijkstra from the robot over its sub-graph through free nodes; the first acceptable node
   // settled is the nearest.
-  const map::Map& m = *ctx.map;
+  const map::Map& m = *ctx_->map;
+  const std::vector<RobotId>& holder = *holder_;
   visited_.clear();
   using Item = std::pair<double, NodeId>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
@@ -69,10 +162,9 @@ NodeId DeferralResolver::find_side_node(const RobotView& r, const std::vector<Ro
     queue.pop();
     if (visited_.contains(u)) continue;
     visited_.insert(u);
-    if (u != r.at && !avoid.contains(u) && goal_owner_[u] == kNoRobot) {
-      distance = d;
-      return u;
-    }
+    if (u != r.at && !avoid_.contains(u) && goal_owner_[u] == kNoRobot &&
+        !deeper_in_own_dead_end(r, u) && !recently_left(r, u))
+      return {u, d};
     for (EdgeId e : m.out_edges(u)) {
       const NodeId v = m.edge(e).to;
       if (!r.permissions->allows(e) || visited_.contains(v)) continue;
@@ -80,17 +172,17 @@ NodeId DeferralResolver::find_side_node(const RobotView& r, const std::vector<Ro
       queue.emplace(d + m.edge(e).length, v);
     }
   }
-  return kNoNode;
+  return {};
 }
 
-bool DeferralResolver::done(const Deferral& d, const RobotView& r,
-                            const PlanningContext& ctx) const {
-  if (d.arrived_at < 0.0) return ctx.time - d.since > params_.give_up_s;
-  if (ctx.time - d.arrived_at >= params_.hold_max_s) return true;
+bool DeferralResolver::done(const Deferral& d, const RobotView& r) const {
+  const double t = ctx_->time;
+  if (d.arrived_at < 0.0) return t - d.since > params_.give_up_s;
+  if (t - d.arrived_at >= params_.hold_max_s) return true;
   // Resume once no beneficiary's way still crosses this robot's own way to its goal.
   const std::span<const NodeId> mine = desired_[r.id];
   for (RobotId b : d.beneficiaries) {
-    const RobotView& bv = ctx.robots[b];
+    const RobotView& bv = ctx_->robots[b];
     if (bv.task_start_time > d.since) continue;  // it has finished the task it was blocked on
     const std::span<const NodeId> theirs = desired_[b];
     for (NodeId n : theirs) {
@@ -100,19 +192,15 @@ bool DeferralResolver::done(const Deferral& d, const RobotView& r,
   return true;
 }
 
-void DeferralResolver::update(const PlanningContext& ctx, const std::vector<RobotId>& holder,
-                              routing::RouteSearch& search, const DesiredRoute& desired,
-                              std::vector<RobotView>& effective, std::vector<NodeId>& reserved,
-                              Plan& plan) {
+void DeferralResolver::begin(const PlanningContext& ctx, const DesiredRoute& desired) {
+  ctx_ = &ctx;
   desired_fn_ = &desired;
   const std::size_t n = ctx.robots.size();
   const map::Map& m = *ctx.map;
-  const double t = ctx.time;
-  effective.assign(ctx.robots.begin(), ctx.robots.end());
-  reserved.clear();
-  if (!params_.enabled) return;
+  if (indexed_for_ != &m || dead_end_of_.size() != m.node_count()) index_dead_ends(m);
   deferred_.resize(n);
   priority_.resize(n);
+  history_.resize(n);
   desired_.resize(n);
   desired_ok_.assign(n, 0);
   if (avoid_.capacity() != m.node_count()) {
@@ -123,95 +211,123 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
   for (const RobotView& r : ctx.robots) {
     if (r.goal != kNoNode) goal_owner_[r.goal] = r.id;
   }
+  for (std::vector<Sent>& h : history_) {
+    std::erase_if(h, [&](const Sent& s) { return ctx.time - s.at > params_.memory_s; });
+  }
+}
 
-  // 1. Deferrals under way: note arrival at the side node; end the finished ones.
-  for (RobotId id = 0; id < n; ++id) {
+void DeferralResolver::end_finished_deferrals() {
+  const double t = ctx_->time;
+  for (RobotId id = 0; id < deferred_.size(); ++id) {
     Deferral& d = deferred_[id];
     if (!d.active) continue;
-    const RobotView& r = ctx.robots[id];
+    const RobotView& r = ctx_->robots[id];
     if (!r.moving() && r.at == d.side && d.arrived_at < 0.0) d.arrived_at = t;
     desired_route(r);
-    for (RobotId b : d.beneficiaries) desired_route(ctx.robots[b]);
-    if (done(d, r, ctx)) d.active = false;
+    for (RobotId b : d.beneficiaries) desired_route(ctx_->robots[b]);
+    if (done(d, r)) d.active = false;
   }
+}
 
-  // 2. Detection: idle robots and whom they wait for.
-  auto idle_for = [&](const RobotView& r) {
-    if (r.moving() || r.goal == kNoNode || r.goal == r.at || is_deferred(r.id)) return -1.0;
-    return t - r.idle_since;
-  };
-  std::vector<std::vector<RobotId>> waits(n);
+void DeferralResolver::build_wait_for() {
+  const std::size_t n = ctx_->robots.size();
+  const std::vector<RobotId>& holder = *holder_;
+  waits_.resize(n);
   for (RobotId id = 0; id < n; ++id) {
-    const RobotView& r = ctx.robots[id];
+    waits_[id].clear();
+    const RobotView& r = ctx_->robots[id];
     if (idle_for(r) < params_.cycle_confirm_s) continue;
     const std::span<const NodeId> route = desired_route(r);
     for (std::size_t k = 1; k < route.size(); ++k) {
       const RobotId h = holder[route[k]];
       if (h != kNoRobot && h != id &&
-          std::find(waits[id].begin(), waits[id].end(), h) == waits[id].end())
-        waits[id].push_back(h);
+          std::find(waits_[id].begin(), waits_[id].end(), h) == waits_[id].end())
+        waits_[id].push_back(h);
     }
   }
-  std::vector<char> handled(n, 0);
-  for (RobotId id = 0; id < n; ++id) handled[id] = is_deferred(id);
+  handled_.assign(n, 0);
+  for (RobotId id = 0; id < n; ++id) handled_[id] = is_deferred(id);
+}
 
-  auto resolve = [&](const std::vector<RobotId>& group, const std::vector<RobotId>& candidates,
-                     const char* kind) {
-    // Avoid every group member's way, the nodes others hold, and everybody's goals.
-    NodeId best_side = kNoNode;
-    RobotId best = kNoRobot;
-    for (int strict = 1; strict >= 0 && best == kNoRobot; --strict) {
-      double best_d = std::numeric_limits<double>::infinity();
-      for (RobotId c : candidates) {
-        const RobotView& cv = ctx.robots[c];
-        if (cv.moving()) continue;
-        avoid_.clear();
-        for (RobotId g : group) {
-          if (!strict && g == c) continue;  // relaxed: only the others' ways
-          for (NodeId x : desired_route(ctx.robots[g])) avoid_.insert(x);
-        }
-        double d = 0.0;
-        const NodeId side = find_side_node(cv, holder, avoid_, ctx, d);
-        if (side != kNoNode && d < best_d) {
-          best_d = d;
-          best = c;
-          best_side = side;
-        }
-      }
-    }
-    DeadlockReport report{kind, group, best == kNoRobot ? "" : "deferral"};
-    plan.deadlocks.push_back(report);
-    for (RobotId g : group) handled[g] = 1;
-    if (best == kNoRobot) return;
-    Deferral& d = deferred_[best];
-    d.active = true;
-    d.side = best_side;
-    d.since = t;
-    d.arrived_at = -1.0;
-    d.beneficiaries.clear();
-    for (RobotId g : group) {
-      if (g != best) d.beneficiaries.push_back(g);
-    }
-    plan.deferrals.emplace_back(best, best_side);
+void DeferralResolver::resolve(const std::vector<RobotId>& group, DeadlockKind kind,
+                               DeferralResult& out) {
+  const PlanningContext& ctx = *ctx_;
+  // Never park on a waiting robot's way, nor on the side node or route of a deferral under way.
+  // First try to keep off the mover's own way too (it need not come back across its side node),
+  // then allow it.
+  struct Choice {
+    RobotId robot = kNoRobot;
+    SideNode side;
+    std::pair<int, int> frees{-1, -1};
   };
+  // Tiers, strictest first: off every waiting robot's way and the mover's own; off every waiting
+  // robot's way; and, only where `keep_off_all_ways` is off, off the deadlock's robots' ways.
+  Choice best;
+  const int last_tier = params_.keep_off_all_ways ? 1 : 2;
+  for (int tier = 0; tier <= last_tier && best.robot == kNoRobot; ++tier) {
+    for (RobotId c : group) {
+      const RobotView& cv = ctx.robots[c];
+      if (cv.moving()) continue;
+      avoid_.clear();
+      for (const RobotView& w : ctx.robots) {
+        if (w.id == c ? tier > 0 : tier == 2 || idle_for(w) <= 0.0) continue;
+        for (NodeId x : desired_route(w)) avoid_.insert(x);
+      }
+      for (RobotId g : group) {  // the deadlock's robots are waiting however long they stood
+        if (g == c) continue;
+        for (NodeId x : desired_route(ctx.robots[g])) avoid_.insert(x);
+      }
+      for (const Deferral& d : deferred_) {
+        if (d.active) avoid_.insert(d.side);
+      }
+      for (NodeId x : out.reserved) avoid_.insert(x);
+      const SideNode side = find_side_node(cv);
+      if (side.node == kNoNode) continue;
+      // Without root_blocker, the nearest side node wins.
+      const std::pair<int, int> f = params_.root_blocker ? frees(c) : std::pair<int, int>{0, 0};
+      if (f > best.frees || (f == best.frees && side.distance < best.side.distance))
+        best = {c, side, f};
+    }
+  }
+  DeadlockReport report{
+      kind, group,
+      best.robot == kNoRobot ? DeadlockResolution::kNone : DeadlockResolution::kDeferral,
+      best.robot == kNoRobot};
+  out.deadlocks.push_back(std::move(report));
+  for (RobotId g : group) handled_[g] = 1;
+  if (best.robot == kNoRobot) return;
+  Deferral& d = deferred_[best.robot];
+  d.active = true;
+  d.side = best.side.node;
+  d.since = ctx.time;
+  d.arrived_at = -1.0;
+  d.beneficiaries.clear();
+  for (RobotId g : group) {
+    if (g != best.robot) d.beneficiaries.push_back(g);
+  }
+  if (params_.memory_s > 0.0)
+    history_[best.robot].push_back({ctx.robots[best.robot].at, best.side.node, ctx.time});
+  out.deferrals.emplace_back(best.robot, best.side.node);
+}
 
+void DeferralResolver::resolve_cycles(DeferralResult& out) {
   // Wait-for cycles among idle robots (DFS with colours).
+  const std::size_t n = ctx_->robots.size();
   std::vector<int> colour(n, 0);
   std::vector<RobotId> stack;
   for (RobotId s = 0; s < n; ++s) {
-    if (colour[s] || waits[s].empty() || handled[s]) continue;
+    if (colour[s] || waits_[s].empty() || handled_[s]) continue;
     std::vector<std::pair<RobotId, std::size_t>> dfs{{s, 0}};
     colour[s] = 1;
     stack = {s};
     while (!dfs.empty()) {
       auto& [u, i] = dfs.back();
-      if (i < waits[u].size()) {
-        const RobotId v = waits[u][i++];
-        if (handled[v] || idle_for(ctx.robots[v]) < params_.cycle_confirm_s) continue;
+      if (i < waits_[u].size()) {
+        const RobotId v = waits_[u][i++];
+        if (handled_[v] || idle_for(ctx_->robots[v]) < params_.cycle_confirm_s) continue;
         if (colour[v] == 1) {
           auto from = std::find(stack.begin(), stack.end(), v);
-          std::vector<RobotId> cycle(from, stack.end());
-          resolve(cycle, cycle, "cycle");
+          resolve(std::vector<RobotId>(from, stack.end()), DeadlockKind::kCycle, out);
           break;
         }
         if (colour[v] == 0) {
@@ -226,8 +342,13 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
       }
     }
   }
+}
+
+void DeferralResolver::resolve_stalls_and_choose_priority(DeferralResult& out) {
   // Long stalls behind a robot that stands still (idle, or parked with nothing to do), and
   // priority for the starved.
+  const PlanningContext& ctx = *ctx_;
+  const std::size_t n = ctx.robots.size();
   bool priority_taken = false;
   for (RobotId id = 0; id < n; ++id) {
     Priority& p = priority_[id];
@@ -240,6 +361,11 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
   std::stable_sort(by_idle.begin(), by_idle.end(), [&](RobotId a, RobotId b) {
     return ctx.robots[a].idle_since < ctx.robots[b].idle_since;  // longest idle first
   });
+  auto stands_still = [&](RobotId b) {
+    const RobotView& bv = ctx.robots[b];
+    const bool parked = !bv.moving() && (bv.goal == kNoNode || bv.goal == bv.at);
+    return !handled_[b] && !is_deferred(b) && (parked || idle_for(bv) >= params_.cycle_confirm_s);
+  };
   // Candidates for priority, longest idle first: starved robots (nobody stands in their way, yet
   // the others' routes keep taking it), robots that have waited twice the timeout behind robots
   // that keep moving, and robots still stalled after twice the timeout (newcomers whose goals lie
@@ -250,54 +376,57 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
   };
   std::vector<Candidate> candidates;
   for (RobotId id : by_idle) {
-    if (handled[id] || idle_for(ctx.robots[id]) < params_.stall_timeout_s) continue;
+    if (handled_[id] || idle_for(ctx.robots[id]) < params_.stall_timeout_s) continue;
     const bool long_wait = idle_for(ctx.robots[id]) >= 2.0 * params_.stall_timeout_s;
-    // Only robots that stand still themselves: one that is making progress will clear the way.
-    std::vector<RobotId> blockers;
-    for (RobotId b : waits[id]) {
-      const RobotView& bv = ctx.robots[b];
-      const bool parked = !bv.moving() && (bv.goal == kNoNode || bv.goal == bv.at);
-      if (handled[b] || is_deferred(b)) continue;
-      if (parked || idle_for(bv) >= params_.cycle_confirm_s) blockers.push_back(b);
+    // The group: the stalled robot and, through the wait-for graph, every robot standing still
+    // that it waits for (only those: one that is making progress will clear the way). Any of
+    // them may make way; the root blocker is chosen among them.
+    std::vector<RobotId> group{id};
+    for (std::size_t k = 0; k < group.size(); ++k) {
+      for (RobotId b : waits_[group[k]]) {
+        if (std::find(group.begin(), group.end(), b) == group.end() && stands_still(b))
+          group.push_back(b);
+      }
     }
-    if (blockers.empty()) {
-      if (waits[id].empty() || long_wait) candidates.push_back({id, true});
+    if (group.size() == 1) {
+      if (waits_[id].empty() || long_wait) candidates.push_back({id, true});
       continue;
     }
-    std::vector<RobotId> group{id};
-    group.insert(group.end(), blockers.begin(), blockers.end());
-    // Any of them may make way, the stalled robot too: sending it aside also clears whatever
-    // else it stands in the way of (measured: better than moving blockers only).
-    resolve(group, group, "stall");
+    resolve(group, DeadlockKind::kStall, out);
     if (long_wait) candidates.push_back({id, false});
   }
   // One at a time: several at once would be prioritised planning in id order all over again.
   // Not a robot whose goal lies on another candidate's way: parked there after its task it would
   // trap that robot (deeper in a dead-end row, say) for as long again; the other goes first.
   std::erase_if(candidates, [&](const Candidate& c) { return is_deferred(c.id); });
-  if (!priority_taken && !candidates.empty()) {
-    auto traps_another = [&](RobotId x) {
-      for (const Candidate& c : candidates) {
-        if (c.id == x) continue;
-        const std::span<const NodeId> way = desired_route(ctx.robots[c.id]);
-        if (std::find(way.begin(), way.end(), ctx.robots[x].goal) != way.end()) return true;
-      }
-      return false;
-    };
-    Candidate chosen = candidates.front();
+  if (priority_taken || candidates.empty()) return;
+  auto traps_another = [&](RobotId x) {
     for (const Candidate& c : candidates) {
-      if (!traps_another(c.id)) {
-        chosen = c;
-        break;
-      }
+      if (c.id == x) continue;
+      const std::span<const NodeId> way = desired_route(ctx.robots[c.id]);
+      if (std::find(way.begin(), way.end(), ctx.robots[x].goal) != way.end()) return true;
     }
-    priority_[chosen.id] = {true, ctx.robots[chosen.id].task_start_time};
-    if (chosen.starved) plan.deadlocks.push_back({"starved", {chosen.id}, "priority"});
-    plan.prioritised.push_back(chosen.id);
+    return false;
+  };
+  Candidate chosen = candidates.front();
+  for (const Candidate& c : candidates) {
+    if (!traps_another(c.id)) {
+      chosen = c;
+      break;
+    }
   }
+  priority_[chosen.id] = {true, ctx.robots[chosen.id].task_start_time};
+  if (chosen.starved)
+    out.deadlocks.push_back(
+        {DeadlockKind::kStarved, {chosen.id}, DeadlockResolution::kPriority, false});
+  out.prioritised.push_back(chosen.id);
+}
 
-  // 3. Deferred robots, then starved ones: no goal for the planner; routed first (to the side
+void DeferralResolver::route_first(routing::RouteSearch& search, DeferralResult& out) {
+  // Deferred robots, then prioritised ones: no goal for the planner; routed first (to the side
   // node, or to the goal), and that route is reserved against everyone else.
+  const PlanningContext& ctx = *ctx_;
+  const std::size_t n = ctx.robots.size();
   std::vector<RobotId> first;
   for (RobotId id = 0; id < n; ++id) {
     if (is_deferred(id)) first.push_back(id);
@@ -307,11 +436,11 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
   }
   for (RobotId id : first) {
     const NodeId target = is_deferred(id) ? deferred_[id].side : ctx.robots[id].goal;
-    RobotView& e = effective[id];
+    RobotView& e = out.effective[id];
     e.goal = kNoNode;
     if (e.at == target || target == kNoNode) continue;
     avoid_.clear();
-    for (NodeId x : reserved) avoid_.insert(x);
+    for (NodeId x : out.reserved) avoid_.insert(x);
     for (RobotId o = 0; o < n; ++o) {
       if (o == id) continue;
       for (NodeId x : {ctx.robots[o].at, ctx.robots[o].leaving}) {
@@ -322,16 +451,35 @@ void DeferralResolver::update(const PlanningContext& ctx, const std::vector<Robo
     so.permissions = e.permissions;
     so.blocked = &avoid_;
     if (auto route = search.shortest(e.at, target, so)) {
-      reserved.insert(reserved.end(), route->nodes.begin(), route->nodes.end());
-      plan.paths[id] = std::move(route->nodes);
+      out.reserved.insert(out.reserved.end(), route->nodes.begin(), route->nodes.end());
+      out.paths.emplace_back(id, std::move(route->nodes));
     } else if (!is_deferred(id) && params_.reserve_way) {
       // A prioritised robot whose way is held right now waits, but newcomers must not take the
       // free rest of it meanwhile (the holders may still leave it: their own nodes stay free).
       for (NodeId x : desired_route(ctx.robots[id])) {
-        if (!avoid_.contains(x)) reserved.push_back(x);
+        if (!avoid_.contains(x)) out.reserved.push_back(x);
       }
     }
   }
+}
+
+DeferralResult DeferralResolver::update(const PlanningContext& ctx,
+                                        const std::vector<RobotId>& holder,
+                                        routing::RouteSearch& search, const DesiredRoute& desired) {
+  DeferralResult out;
+  out.effective.assign(ctx.robots.begin(), ctx.robots.end());
+  if (!params_.enabled) return out;
+  holder_ = &holder;
+  begin(ctx, desired);
+  end_finished_deferrals();
+  build_wait_for();
+  resolve_cycles(out);
+  resolve_stalls_and_choose_priority(out);
+  route_first(search, out);
+  ctx_ = nullptr;
+  holder_ = nullptr;
+  desired_fn_ = nullptr;
+  return out;
 }
 
 }  // namespace mrpp::planning

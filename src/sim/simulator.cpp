@@ -340,9 +340,10 @@ std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) 
     s += R"(,"deadlocks":[)";
     for (std::size_t i = 0; i < plan.deadlocks.size(); ++i) {
       const auto& d = plan.deadlocks[i];
-      s += fmt::format(R"({}{{"kind":{},"resolution":{},"robots":[)", i ? "," : "",
-                       detail::json_string(d.kind),
-                       detail::json_string(d.resolution.empty() ? "none" : d.resolution));
+      s += fmt::format(R"({}{{"kind":{},"resolution":{},{}"robots":[)", i ? "," : "",
+                       detail::json_string(planning::to_string(d.kind)),
+                       detail::json_string(planning::to_string(d.resolution)),
+                       d.no_side_node ? R"("no_side_node":true,)" : "");
       for (std::size_t j = 0; j < d.robots.size(); ++j)
         append_item(s, j, detail::json_string(rname(robots_[d.robots[j]])));
       s += "]}";
@@ -425,7 +426,8 @@ void Simulation::plan_instance(double t) {
     if (!r.path.empty()) r.planned = true;
   }
   met_.deadlocks_detected += static_cast<int>(plan.deadlocks.size());
-  for (const auto& d : plan.deadlocks) met_.deadlocks_resolved += d.resolution.empty() ? 0 : 1;
+  for (const auto& d : plan.deadlocks)
+    met_.deadlocks_resolved += d.resolution != planning::DeadlockResolution::kNone;
   if (trace_.enabled()) trace_.plan(t, plan_fields(plan, wall_us));
   any_idle_ = false;
   for (Robot& r : robots_) {

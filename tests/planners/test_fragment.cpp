@@ -946,7 +946,7 @@ TEST(FragmentDeferral, HeadOnDeadlockInADeadEndRow) {
     plan = fp.plan(s.ctx(10.0));
     expect_safe(s.ctx(10.0), plan);
     ASSERT_EQ(plan.deadlocks.size(), 1u);
-    EXPECT_EQ(plan.deadlocks[0].kind, "cycle");
+    EXPECT_EQ(plan.deadlocks[0].kind, mrpp::planning::DeadlockKind::kCycle);
     EXPECT_EQ(plan.deadlocks[0].robots, (std::vector<RobotId>{a, b}));
     ASSERT_EQ(plan.deferrals.size(), 1u);
     EXPECT_EQ(plan.deferrals[0].first, b);

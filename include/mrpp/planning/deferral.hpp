@@ -8,10 +8,18 @@
 //    shortest route on the empty map, over its permissible sub-graph);
 //  - detects a deadlock when idle robots form a wait-for cycle (after `cycle_confirm_s` of
 //    idleness, so a wait that the next arrival resolves is not one), or when a robot has stood
-//    still for `stall_timeout_s` behind an idle robot;
-//  - resolves it by sending one robot aside: to the nearest free node that is on no deadlocked
-//    robot's desired route and nobody's goal, reachable now; it holds there until the robots it
-//    made way for have moved (or `hold_max_s` passes), then resumes its task.
+//    still for `stall_timeout_s` behind robots that stand still;
+//  - resolves it by sending one robot aside, the root blocker: of the deadlock's robots that
+//    have a side node, the one whose move frees the most waiting robots (those waiting for it,
+//    then those waiting for it through others), the nearer side node breaking ties. A side node is
+//    the nearest free node reachable now that is
+//      - on no waiting robot's desired route and nobody's goal,
+//      - not deeper in the dead-end row the robot stands in (unless its goal lies in that row:
+//        deeper there leaves it as stuck as before, and the way out as blocked),
+//      - not a node the robot was sent away from, nor back along a deferral it was given,
+//        within the last `memory_s` (no ping-pong between two nodes);
+//    it holds there until the robots it made way for have moved (or `hold_max_s` passes), then
+//    resumes its task. When none of the deadlock's robots has a side node, the report says so.
 // While deferred, a robot is planned first: its route to the side node is reserved (blocked) for
 // every other robot, so whichever planner runs cannot hand its way to anybody else.
 // A robot that has stood still for `stall_timeout_s` although nobody stands in its way is
@@ -21,6 +29,7 @@
 
 #include <functional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "mrpp/planning/planner.hpp"
@@ -36,6 +45,14 @@ struct DeferralParams {
   double hold_max_s = 60.0;       ///< longest a deferred robot holds its side node
   double give_up_s = 120.0;       ///< a deferral whose robot cannot reach its side node ends
   bool reserve_way = true;        ///< a prioritised robot whose way is held reserves the rest
+  double memory_s = 300.0;        ///< how long a deferral's nodes are remembered (0: not at all)
+  /// Side nodes are off every waiting robot's way; false: when there is no such node, off the
+  /// deadlocked robots' ways will do.
+  bool keep_off_all_ways = true;
+  /// Move the root blocker (false: the robot with the nearest side node). Off by default, and
+  /// never_deeper too: measured over the farm family, both cost throughput (docs/planners.md).
+  bool root_blocker = false;
+  bool never_deeper = false;  ///< never deeper into the robot's own dead-end row (see above)
 };
 
 /// The deferral parameters as registry parameters, shared by every planner that defers (the
@@ -43,24 +60,38 @@ struct DeferralParams {
 std::vector<ParamSpec> deferral_param_specs(bool reserve_way_default = true);
 DeferralParams deferral_params_from(const ParamValues& values);
 
+/// What deferral decides at one instance, for the planner to build on.
+struct DeferralResult {
+  /// A copy of ctx.robots where deferred and prioritised robots have no goal, so the planner
+  /// leaves them alone.
+  std::vector<RobotView> effective;
+  /// Nodes reserved against every robot the planner plans: the routes of the robots routed
+  /// first (and a waiting prioritised robot's way, with reserve_way).
+  std::vector<NodeId> reserved;
+  /// Routes of the robots routed first: (robot, route from its node).
+  std::vector<std::pair<RobotId, std::vector<NodeId>>> paths;
+  std::vector<DeadlockReport> deadlocks;
+  std::vector<std::pair<RobotId, NodeId>> deferrals;  ///< robot -> the side node it is sent to
+  std::vector<RobotId> prioritised;
+};
+
 class DeferralResolver {
  public:
   explicit DeferralResolver(DeferralParams p = {}) : params_(p) {}
 
-  /// Updates deferrals for this instance. `holder` gives the robot holding each node (kNoRobot:
-  /// free). Fills `effective` (a copy of ctx.robots where deferred robots have no goal, so the
-  /// planner leaves them alone), the reserved nodes (deferred robots' routes), the paths of
-  /// deferred robots, and the deadlock / deferral reports.
   /// `desired` gives a robot's desired route: its empty-map shortest route from where it is (the
   /// BasePlanner's per-task cache; empty when it has no goal or is on it), valid for the instance.
   using DesiredRoute = std::function<std::span<const NodeId>(const RobotView&)>;
-  void update(const PlanningContext& ctx, const std::vector<RobotId>& holder,
-              routing::RouteSearch& search, const DesiredRoute& desired,
-              std::vector<RobotView>& effective, std::vector<NodeId>& reserved, Plan& plan);
+
+  /// Updates deferrals for this instance. `holder` gives the robot holding each node (kNoRobot:
+  /// free).
+  DeferralResult update(const PlanningContext& ctx, const std::vector<RobotId>& holder,
+                        routing::RouteSearch& search, const DesiredRoute& desired);
 
   void reset() {
     deferred_.clear();
     priority_.clear();
+    history_.clear();
   }
   bool is_deferred(RobotId r) const { return r < deferred_.size() && deferred_[r].active; }
 
@@ -76,20 +107,63 @@ class DeferralResolver {
     double arrived_at = -1.0;  // when the robot reached its side node (-1: not yet)
     std::vector<RobotId> beneficiaries;
   };
+  /// A deferral given, remembered for `memory_s`.
+  struct Sent {
+    NodeId from = kNoNode, to = kNoNode;
+    double at = 0.0;
+  };
+  struct SideNode {
+    NodeId node = kNoNode;
+    double distance = 0.0;  // m, from the robot
+  };
+
+  // The steps of update(), in order.
+  void begin(const PlanningContext& ctx, const DesiredRoute& desired);
+  void end_finished_deferrals();
+  void build_wait_for();
+  void resolve_cycles(DeferralResult& out);
+  void resolve_stalls_and_choose_priority(DeferralResult& out);
+  void route_first(routing::RouteSearch& search, DeferralResult& out);
+
+  /// Sends the root blocker among `group` aside and reports the deadlock.
+  void resolve(const std::vector<RobotId>& group, DeadlockKind kind, DeferralResult& out);
+  /// The nearest acceptable side node for robot r avoiding `avoid_` (none: node kNoNode).
+  SideNode find_side_node(const RobotView& r);
+  /// True when sending r to n would take it deeper into the dead-end row it stands in while its
+  /// goal is not in that row.
+  bool deeper_in_own_dead_end(const RobotView& r, NodeId n) const;
+  /// True when r was sent away from n, or from n to where it stands, within memory_s.
+  bool recently_left(const RobotView& r, NodeId n) const;
+  /// Waiting robots that wait for r: (directly, directly or through others).
+  std::pair<int, int> frees(RobotId r) const;
+  /// Seconds r has stood still with a goal it has not reached; -1 when it has not (or is
+  /// deferred).
+  double idle_for(const RobotView& r) const;
   std::span<const NodeId> desired_route(const RobotView& r);
-  NodeId find_side_node(const RobotView& r, const std::vector<RobotId>& holder,
-                        const routing::NodeSet& avoid, const PlanningContext& ctx,
-                        double& distance);
-  bool done(const Deferral& d, const RobotView& r, const PlanningContext& ctx) const;
+  bool done(const Deferral& d, const RobotView& r) const;
+  /// Dead-end rows of the map: for every node in one, the row's index and the node's depth.
+  void index_dead_ends(const map::Map& m);
 
   DeferralParams params_;
   std::vector<Deferral> deferred_;
   std::vector<Priority> priority_;
-  const DesiredRoute* desired_fn_ = nullptr;  // set during update()
+  std::vector<std::vector<Sent>> history_;
+
+  // Per instance.
+  const PlanningContext* ctx_ = nullptr;
+  const std::vector<RobotId>* holder_ = nullptr;
+  const DesiredRoute* desired_fn_ = nullptr;
   std::vector<std::span<const NodeId>> desired_;
   std::vector<char> desired_ok_;
+  std::vector<std::vector<RobotId>> waits_;  // robot -> the robots holding its way
+  std::vector<char> handled_;
   routing::NodeSet avoid_, visited_;
-  std::vector<NodeId> goal_owner_;
+  std::vector<RobotId> goal_owner_;
+
+  // Per map: dead-end rows (chains of the map's corridors that end in a dead end).
+  const map::Map* indexed_for_ = nullptr;
+  std::vector<int> dead_end_of_;     // node -> dead-end row index, -1: in none
+  std::vector<int> dead_end_depth_;  // node -> hops from the row's mouth (1: next to it)
 };
 
 }  // namespace mrpp::planning

@@ -47,16 +47,52 @@ struct PlanningContext {
   std::span<const RobotView> robots;  ///< indexed by RobotId
 };
 
-/// A deadlock the planner detected (and, where `resolved`, moved a robot aside for).
+/// The kinds of deadlock spatial deferral detects (docs/planners.md, spatial deferral).
+enum class DeadlockKind {
+  kCycle,    ///< idle robots waiting for each other in a cycle
+  kStall,    ///< a robot stood still too long behind one that stands still
+  kStarved,  ///< a robot stood still too long although nobody stands in its way: the others'
+             ///< routes keep taking its way
+};
+
+/// How a detected deadlock was met at this instance.
+enum class DeadlockResolution {
+  kNone,      ///< nothing could be done this instance
+  kDeferral,  ///< a robot was sent aside
+  kPriority,  ///< the starved robot is planned first until its task is done
+};
+
+/// The trace's names for them (the only place they become text).
+constexpr std::string_view to_string(DeadlockKind k) {
+  switch (k) {
+    case DeadlockKind::kCycle:
+      return "cycle";
+    case DeadlockKind::kStall:
+      return "stall";
+    case DeadlockKind::kStarved:
+      return "starved";
+  }
+  return "?";
+}
+constexpr std::string_view to_string(DeadlockResolution r) {
+  switch (r) {
+    case DeadlockResolution::kNone:
+      return "none";
+    case DeadlockResolution::kDeferral:
+      return "deferral";
+    case DeadlockResolution::kPriority:
+      return "priority";
+  }
+  return "?";
+}
+
+/// A deadlock the planner detected (and, where `resolution` says so, met).
 struct DeadlockReport {
-  /// "cycle" (idle robots waiting for each other in a cycle), "stall" (a robot stood still too
-  /// long behind one that stands still) or "starved" (a robot stood still too long although
-  /// nobody stands in its way: the others' routes keep taking its way).
-  std::string kind;
+  DeadlockKind kind = DeadlockKind::kCycle;
   std::vector<RobotId> robots;
-  /// How it was resolved: "deferral" (a robot sent aside), "priority" (the starved robot is
-  /// planned first until its task is done), or empty when nothing could be done this instance.
-  std::string resolution;
+  DeadlockResolution resolution = DeadlockResolution::kNone;
+  /// Unresolved because no robot of the deadlock had a side node it may be sent to.
+  bool no_side_node = false;
 };
 
 /// What a planning instance decides.
