@@ -57,7 +57,7 @@ struct DeferralParams {
 
 /// The deferral parameters as registry parameters, shared by every planner that defers (the
 /// default of `reserve_way` differs by planner: measured, see docs/planners.md).
-std::vector<ParamSpec> deferral_param_specs(bool reserve_way_default = true);
+std::vector<ParamSpec> deferral_param_specs(bool reserve_way_default = false);
 DeferralParams deferral_params_from(const ParamValues& values);
 
 /// What deferral decides at one instance, for the planner to build on.
