@@ -9,15 +9,16 @@
 //  - detects a deadlock when idle robots form a wait-for cycle (after `cycle_confirm_s` of
 //    idleness, so a wait that the next arrival resolves is not one), or when a robot has stood
 //    still for `stall_timeout_s` behind robots that stand still;
-//  - resolves it by sending one robot aside, the root blocker: of the deadlock's robots that
-//    have a side node, the one whose move frees the most waiting robots (those waiting for it,
-//    then those waiting for it through others), the nearer side node breaking ties. A side node is
-//    the nearest free node reachable now that is
-//      - on no waiting robot's desired route and nobody's goal,
-//      - not deeper in the dead-end row the robot stands in (unless its goal lies in that row:
-//        deeper there leaves it as stuck as before, and the way out as blocked),
+//  - resolves it by sending one robot aside: of the deadlock's robots that have a side node, the
+//    one with the nearest (with `root_blocker`: the root blocker, the one whose move frees the
+//    most waiting robots, those waiting for it, then those waiting for it through others; the
+//    nearer side node breaks ties). A side node is the nearest free node reachable now that is
+//      - on no waiting robot's desired route and nobody's goal (with `keep_off_all_ways` off, if
+//        there is none, off the deadlocked robots' routes will do),
 //      - not a node the robot was sent away from, nor back along a deferral it was given,
-//        within the last `memory_s` (no ping-pong between two nodes);
+//        within the last `memory_s` (no ping-pong between two nodes),
+//      - with `never_deeper`: not deeper in the dead-end row the robot stands in, unless its goal
+//        lies in that row;
 //    it holds there until the robots it made way for have moved (or `hold_max_s` passes), then
 //    resumes its task. When none of the deadlock's robots has a side node, the report says so.
 // While deferred, a robot is planned first: its route to the side node is reserved (blocked) for
