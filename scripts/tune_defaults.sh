@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # Chooses the deferral defaults over the farm family (scripts/farm_family.sh), not one map: every
-# planner that defers (PP, PBS, FP) at fleets 5, 10, 20, 40 on every farm, a few seeds, one
-# simulated hour, for each setting of reserve_way and of the choice of the robot sent aside. `mrpp experiment` takes no planner parameters, so each trial is one
-# `mrpp simulate --param ... --metrics-json` run (the same simulation a trial runs), two at a time.
+# planner that defers (PP, PBS, FP) at fleets 5, 10, 20, 40 on every farm, one simulated hour,
+# for each setting of reserve_way and of the rules for the robot sent aside. `mrpp experiment`
+# takes no planner parameters, so each trial is one `mrpp simulate --param ... --metrics-json`
+# run (the same simulation a trial runs), two at a time. The defaults (seed 1: 528 runs) took
+# 9 min 8 s on a 2-core machine shared with other work.
 #
 # Writes OUT/runs.csv (one line a run) and prints, per planner and setting, the total throughput
 # over the family and the throughput per map, summed over fleets and seeds.
 #
 # Usage: scripts/tune_defaults.sh [OUT] [MRPP_BINARY]
-#   env: SEEDS (default "1 2"), FLEETS ("5 10 20 40"), JOBS (2), PLANNERS, SETTINGS (lines of
+#   env: SEEDS (default "1"), FLEETS ("5 10 20 40"), JOBS (2), PLANNERS, SETTINGS (lines of
 #   "label|--param a=b --param c=d").
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -58,6 +60,7 @@ run_one() {
 }
 export -f run_one
 start=$SECONDS
+# shellcheck disable=SC2016  # the inner script expands its own arguments
 tr '\n' '\0' <"$jobs_file" |
   xargs -0 -P "$jobs" -I{} bash -c 'IFS=$'"'"'\t'"'"' read -r a b c d e f <<<"$1"; run_one "$2" "$3" "$a" "$b" "$c" "$d" "$e" "$f"' _ {} "$mrpp" "$out"
 echo "$(wc -l <"$jobs_file") runs in $((SECONDS - start)) s" >&2
