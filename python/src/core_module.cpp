@@ -368,7 +368,11 @@ class CoordinatorHandle {
       released[py::str(fleet[i].name)] = node_names(plan.paths[i]);
     py::list deadlocks;
     for (const auto& d : plan.deadlocks)
-      deadlocks.append(py::make_tuple(d.kind, robot_names(d.robots), d.resolution));
+      deadlocks.append(py::make_tuple(std::string(planning::to_string(d.kind)),
+                                      robot_names(d.robots),
+                                      d.resolution == planning::DeadlockResolution::kNone
+                                          ? std::string()
+                                          : std::string(planning::to_string(d.resolution))));
     py::dict deferrals;
     for (const auto& [r, n] : plan.deferrals)
       deferrals[py::str(fleet.at(r).name)] = py::str(m().node(n).name);

@@ -370,9 +370,10 @@ std::string Coordinator::trace_fields(const planning::Plan& plan) {
     s += R"(,"deadlocks":[)";
     for (std::size_t i = 0; i < plan.deadlocks.size(); ++i) {
       const auto& d = plan.deadlocks[i];
-      s += fmt::format(R"({}{{"kind":{},"resolution":{},"robots":[)", i ? "," : "",
-                       json_string(d.kind),
-                       json_string(d.resolution.empty() ? "none" : d.resolution));
+      s += fmt::format(R"({}{{"kind":{},"resolution":{},{}"robots":[)", i ? "," : "",
+                       json_string(planning::to_string(d.kind)),
+                       json_string(planning::to_string(d.resolution)),
+                       d.no_side_node ? R"("no_side_node":true,)" : "");
       for (std::size_t j = 0; j < d.robots.size(); ++j) append_item(s, j, robot(d.robots[j]));
       s += "]}";
     }
