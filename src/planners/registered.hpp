@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "mrpp/planners/corridor.hpp"
 #include "mrpp/planners/fragment.hpp"
 #include "mrpp/planners/naive.hpp"
 #include "mrpp/planners/pbs.hpp"
@@ -18,7 +19,8 @@ inline std::vector<planning::PlannerInfo> registered_planners() {
           pp_task_start_planner_info(),
           pbs_planner_info(),
           fragment_space_only_planner_info(),
-          fragment_space_time_planner_info()};
+          fragment_space_time_planner_info(),
+          corridor_planner_info()};
 }
 
 }  // namespace mrpp::planners

@@ -1,0 +1,167 @@
+#pragma once
+// Corridor Planner: single-track corridors as directed resources, granted like railway blocks,
+// with deadlock avoidance by a Banker's-style safety check (beyond the paper; see
+// docs/planners.md, "Corridor Planner").
+//
+// The map's corridors (map::Map::corridors(): dead-end rows, single-track stretches of headland
+// and road between branching nodes) are the blocks. A robot may step into a corridor only while it
+// holds a grant for it:
+//  - a through corridor may be granted to any number of robots going the same way (a convoy),
+//    never to two robots going opposite ways;
+//  - a dead-end corridor (and a loop hanging off one node) is granted to one robot at a time: its
+//    way in, to its goal, and back out to the mouth.
+// Grants are kept between planning instances and released when the robot has left the corridor.
+//
+// Safety (Banker's algorithm as in zone-controlled AGV systems): every robot claims its way, the
+// rest of its route to its goal, plus the way back out to the mouth when the goal lies in a dead
+// end. Robot i waits for robot j when j stands on i's claim, or j holds a grant that i's claim
+// cannot share. A state is safe when this wait-for relation has no cycle: then robots can finish
+// their claims one after another, each leaving the map's way free when done (the Banker's
+// "process returns its resources"). Before a robot is granted a corridor or moved to where it
+// will stop, the planner checks that afterwards the robot itself can still finish, which (the
+// state before being safe) keeps the whole state safe. A move that fails the check is not made:
+// the robot stops earlier, at a place off the others' claims, or waits where it is.
+//
+// Paths are assigned as in prioritised planning (paper Section III-C): robots holding grants
+// first, then the longest on its task; each robot gets the longest free prefix of its route that
+// the grants and the safety check allow, node-disjoint from the nodes others hold and the paths
+// given before it. That keeps every instance collision-free whatever the safety check decides.
+// Spatial deferral (planning/deferral.hpp) stays on as the fallback for states the model above
+// does not foresee (a new task can make a safe state unsafe: the check cannot know goals not yet
+// given).
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mrpp/planning/base_planner.hpp"
+
+namespace mrpp::planners {
+
+/// The map's corridors indexed for the planner: which corridor a node is in, its place along the
+/// chain, and whether the corridor must be granted exclusively.
+class CorridorTable {
+ public:
+  CorridorTable() = default;
+  explicit CorridorTable(const map::Map& m);
+
+  /// -1 for nodes in no corridor (branching nodes: the wide places).
+  int corridor_of(NodeId v) const { return v < corridor_.size() ? corridor_[v] : -1; }
+  std::size_t size() const { return exclusive_.size(); }
+  /// Dead ends and loops hanging off one node: one robot at a time.
+  bool exclusive(int c) const { return exclusive_[static_cast<std::size_t>(c)] != 0; }
+  /// Direction of the step u -> v through corridor c: +1 towards the chain's end, -1 towards its
+  /// start, 0 when the step is not along c or c is exclusive.
+  int step_direction(int c, NodeId u, NodeId v) const;
+  /// The direction a way takes through corridor c (its first step along c), 0 if none.
+  int way_direction(int c, std::span<const NodeId> way) const;
+  /// The mouth of an exclusive dead-end corridor: the node outside it next to it (kNoNode if none).
+  NodeId mouth(int c) const { return mouth_[static_cast<std::size_t>(c)]; }
+  /// A short label for traces: "<first chain node>..<last chain node>".
+  const std::string& label(int c) const { return label_[static_cast<std::size_t>(c)]; }
+  const map::Map* map() const { return map_; }
+
+ private:
+  // Position of a node along corridor c: 1..len for chain nodes, 0 for end_a, len + 1 for end_b,
+  // -1 otherwise.
+  int position(int c, NodeId v) const;
+  const map::Map* map_ = nullptr;
+  std::vector<int> corridor_;
+  std::vector<int> index_;  // per node: its index in its corridor's chain
+  std::vector<char> exclusive_;
+  std::vector<NodeId> mouth_;
+  std::vector<std::string> label_;
+};
+
+/// The Banker's-style safety model over robots' claims and corridor grants (see the file
+/// comment). Positions and claims are set per robot; the check is a search of the wait-for
+/// relation from one robot.
+class CorridorSafety {
+ public:
+  /// Forget everything; size for `robots` robots on the table's map.
+  void reset(const CorridorTable& table, std::size_t robots);
+  /// Robot r stands at `claim[0]` and needs the rest of `claim` (empty: it needs nothing and
+  /// stands nowhere, e.g. a robot the check should ignore).
+  void set_claim(RobotId r, std::span<const NodeId> claim);
+  /// Grants of robot r: corridors and their directions (0 for exclusive corridors).
+  void grant(RobotId r, int corridor, int direction);
+  void release(RobotId r, int corridor);
+  bool holds(RobotId r, int corridor) const;
+  int direction(RobotId r, int corridor) const;
+  /// The corridors robot r holds.
+  const std::vector<int>& grants_of(RobotId r) const { return grants_[r]; }
+  /// Robots holding corridor c.
+  const std::vector<RobotId>& holders(int c) const { return holders_[static_cast<std::size_t>(c)]; }
+  /// Could robot `r` take corridor c in `direction` without sharing it wrongly?
+  bool compatible(RobotId r, int corridor, int direction) const;
+
+  /// The robots r waits for: those standing on its claim, and those holding a grant its claim
+  /// cannot share.
+  void waits_for(RobotId r, std::vector<RobotId>& out) const;
+  /// True when no cycle of the wait-for relation is reachable from r: r can finish its claim
+  /// after the robots it (transitively) waits for have finished theirs.
+  bool completable(RobotId r);
+  /// Every robot completable: the state is safe.
+  bool safe();
+
+ private:
+  const CorridorTable* table_ = nullptr;
+  std::vector<std::vector<NodeId>> claim_;
+  std::vector<std::vector<int>> grants_;     // per robot: corridors held
+  std::vector<std::vector<int>> grant_dir_;  // parallel to grants_
+  std::vector<std::vector<RobotId>> holders_;
+  std::vector<RobotId> standing_;  // per node: robot whose claim starts there
+  std::vector<NodeId> standing_list_;
+  // Search state.
+  std::vector<std::uint8_t> colour_;
+  std::vector<RobotId> visited_;
+  std::vector<std::pair<RobotId, std::size_t>> stack_;
+  std::vector<std::vector<RobotId>> edges_;
+  std::vector<int> scratch_corridors_;
+};
+
+struct CorridorOptions {
+  /// At most this many stopping places are tried back from the furthest free node (the others
+  /// are: the robot stays where it is).
+  int stop_candidates = 12;
+};
+
+class CorridorPlanner final : public planning::BasePlanner {
+ public:
+  CorridorPlanner(CorridorOptions o, planning::DeferralParams d) : BasePlanner(d), opt_(o) {}
+  std::string_view name() const override { return "corridor"; }
+  void reset() override {
+    BasePlanner::reset();
+    table_for_ = nullptr;
+    sized_robots_ = 0;
+  }
+
+  /// For tests: the safety model as the last instance left it.
+  const CorridorSafety& safety() const { return safety_; }
+  const CorridorTable& table() const { return table_; }
+
+ protected:
+  void plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) override;
+
+ private:
+  void build_claim(const planning::RobotView& r, std::vector<NodeId>& claim);
+  void release_finished_grants(const planning::PlanningContext& ctx);
+  void assign(const planning::RobotView& r, planning::Plan& plan);
+
+  CorridorOptions opt_;
+  CorridorTable table_;
+  const map::Map* table_for_ = nullptr;
+  CorridorSafety safety_;
+  std::vector<std::vector<NodeId>> claims_;
+  std::vector<std::size_t> route_len_;  // per robot: how much of its claim is its route
+  std::vector<NodeId> reserved_;
+  std::vector<NodeId> path_;
+  std::vector<std::pair<int, int>> new_grants_;  // (corridor, direction) met along the path
+  std::vector<std::size_t> grants_needed_;       // per path node: new grants needed up to it
+  std::size_t sized_robots_ = 0;
+};
+
+planning::PlannerInfo corridor_planner_info();
+
+}  // namespace mrpp::planners
