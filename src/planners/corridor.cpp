@@ -41,7 +41,10 @@ void CorridorPlanner::release_finished_grants(const planning::PlanningContext& c
     for (int c : held) {
       const bool inside = table_.corridor_of(r.at) == c ||
                           (r.leaving != kNoNode && table_.corridor_of(r.leaving) == c);
-      const bool entering = claim.size() > 1 && table_.corridor_of(claim[1]) == c;
+      const std::vector<NodeId>& commit = commit_[r.id];
+      const bool entering = (claim.size() > 1 && table_.corridor_of(claim[1]) == c) ||
+                            std::any_of(commit.begin(), commit.end(),
+                                        [&](NodeId v) { return table_.corridor_of(v) == c; });
       if (!inside && !entering) {
         safety_.release(r.id, c);
         continue;
@@ -58,25 +61,51 @@ void CorridorPlanner::release_finished_grants(const planning::PlanningContext& c
   }
 }
 
+void CorridorPlanner::take(RobotId r, std::span<const NodeId> nodes) {
+  for (NodeId v : nodes) {
+    if (taken_[v] == kNoRobot) taken_list_.push_back(v);
+    taken_[v] = r;
+  }
+}
+
 void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan) {
   if (!allow_routing(r)) return;
   const std::vector<NodeId>& claim = claims_[r.id];
   const std::size_t route_len = route_len_[r.id];
   if (route_len < 2) return;
-  const routing::NodeSet& blocked = held_by_others(r.id, reserved_);
+  const routing::NodeSet& held = held_by_others(r.id);
+  auto blocked = [&](NodeId v) {
+    return held.contains(v) || (taken_[v] != kNoRobot && taken_[v] != r.id);
+  };
+  // The rest of the path given at an earlier instance is kept: its stop was checked then, and
+  // the robot must not be left standing on a node it only meant to pass.
+  const std::vector<NodeId>& commit = commit_[r.id];
+  std::size_t committed = 0;  // index of the committed stop along the claim
+  if (commit.size() >= 2) {
+    const bool on_claim =
+        commit.size() <= route_len && std::equal(commit.begin(), commit.end(), claim.begin());
+    if (!on_claim) {  // a step aside: keep it, claiming the way back
+      side_claim_.assign(commit.rbegin(), commit.rend());
+      side_claim_.insert(side_claim_.end(), claim.begin() + 1, claim.end());
+      safety_.set_claim(r.id, side_claim_);
+      plan.paths[r.id] = commit;
+      return;
+    }
+    committed = commit.size() - 1;
+  }
   path_.assign(1, r.at);
   new_grants_.clear();
   grants_needed_.assign(1, 0);
   for (std::size_t k = 1; k < route_len; ++k) {
     const NodeId v = claim[k];
-    if (blocked.contains(v)) break;
+    if (k > committed && blocked(v)) break;
     const int c = table_.corridor_of(v);
     const bool have = c < 0 || safety_.holds(r.id, c) ||
                       std::any_of(new_grants_.begin(), new_grants_.end(),
                                   [&](const auto& g) { return g.first == c; });
     if (!have) {
       const int dir = table_.step_direction(c, claim[k - 1], v);
-      if (!safety_.compatible(r.id, c, dir)) break;  // queued at the corridor's entrance
+      if (k > committed && !safety_.compatible(r.id, c, dir)) break;  // waits for the corridor
       new_grants_.emplace_back(c, dir);
     }
     path_.push_back(v);
@@ -85,9 +114,9 @@ void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan)
   // Where to stop: the furthest place from which the robot can still finish (the state stays
   // safe). Stopping earlier is always possible: the nodes before are its own path.
   const std::size_t furthest = path_.size() - 1;
-  std::size_t stop = 0;
+  std::size_t stop = committed;
   const std::size_t tries = static_cast<std::size_t>(std::max(1, opt_.stop_candidates));
-  for (std::size_t k = furthest; k > 0 && furthest - k < tries; --k) {
+  for (std::size_t k = furthest; k > committed && furthest - k < tries; --k) {
     safety_.set_claim(r.id, std::span<const NodeId>(claim).subspan(k));
     for (std::size_t g = 0; g < grants_needed_[k]; ++g)
       safety_.grant(r.id, new_grants_[g].first, new_grants_[g].second);
@@ -99,11 +128,100 @@ void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan)
   }
   if (stop == 0) {
     safety_.set_claim(r.id, claim);
+    // Standing where it is, the robot closes a cycle of waiting (typically: it waits on the way
+    // out of a corridor whose holder waits for it). Then it steps aside, if it can, to the
+    // nearest place from which it can finish.
+    if (!r.moving() && opt_.aside_nodes > 0 && !safety_.completable(r.id)) step_aside(r, plan);
     return;
   }
+  if (stop == committed) {
+    safety_.set_claim(r.id, std::span<const NodeId>(claim).subspan(stop));
+    for (std::size_t g = 0; g < grants_needed_[stop]; ++g)
+      safety_.grant(r.id, new_grants_[g].first, new_grants_[g].second);
+  }
   path_.resize(stop + 1);
-  reserved_.insert(reserved_.end(), path_.begin(), path_.end());
+  take(r.id, path_);
   plan.paths[r.id] = path_;
+}
+
+bool CorridorPlanner::step_aside(const planning::RobotView& r, planning::Plan& plan) {
+  const map::Map& m = map();
+  const routing::NodeSet& held = held_by_others(r.id);
+  const std::vector<NodeId>& claim = claims_[r.id];
+  if (parent_.size() != m.node_count()) parent_.assign(m.node_count(), kNoNode);
+  // Breadth-first over free nodes the robot may drive to, nearest first; a corridor is entered
+  // only where it could be granted.
+  bfs_.assign(1, r.at);
+  parent_[r.at] = r.at;
+  bool found = false;
+  NodeId fallback = kNoNode;
+  constexpr std::size_t kFallbackCandidates = 24;
+  for (std::size_t head = 0; head < bfs_.size() && !found; ++head) {
+    const NodeId u = bfs_[head];
+    if (head > 0) {
+      // The side claim: back to where it stands, then its claim from there.
+      path_.clear();
+      for (NodeId x = u; x != r.at; x = parent_[x]) path_.push_back(x);
+      path_.push_back(r.at);
+      side_claim_.assign(path_.begin(), path_.end());
+      side_claim_.insert(side_claim_.end(), claim.begin() + 1, claim.end());
+      std::reverse(path_.begin(), path_.end());
+      new_grants_.clear();
+      for (std::size_t k = 1; k < path_.size(); ++k) {
+        const int c = table_.corridor_of(path_[k]);
+        if (c >= 0 && !safety_.holds(r.id, c) &&
+            std::none_of(new_grants_.begin(), new_grants_.end(),
+                         [&](const auto& g) { return g.first == c; }))
+          new_grants_.emplace_back(c, table_.step_direction(c, path_[k - 1], path_[k]));
+      }
+      safety_.set_claim(r.id, side_claim_);
+      for (const auto& [c, d] : new_grants_) safety_.grant(r.id, c, d);
+      if (safety_.completable(r.id)) {
+        found = true;
+        break;
+      }
+      for (const auto& [c, d] : new_grants_) safety_.release(r.id, c);
+      // Second best: a place on nobody else's claim. The robot still waits there, but no longer
+      // in anyone's way, which breaks the cycle it stood in.
+      if (fallback == kNoNode && head <= kFallbackCandidates && !safety_.on_claim_of_other(r.id, u))
+        fallback = u;
+    }
+    if (bfs_.size() >= static_cast<std::size_t>(opt_.aside_nodes)) continue;
+    for (const map::Arc& a : m.arcs(u)) {
+      const NodeId v = a.to;
+      if (parent_[v] != kNoNode || held.contains(v) || !r.permissions->allows(a.edge)) continue;
+      if (taken_[v] != kNoRobot && taken_[v] != r.id) continue;
+      const int c = table_.corridor_of(v);
+      if (c >= 0 && c != table_.corridor_of(u) && !safety_.holds(r.id, c) &&
+          !safety_.compatible(r.id, c, table_.step_direction(c, u, v)))
+        continue;
+      parent_[v] = u;
+      bfs_.push_back(v);
+    }
+  }
+  if (!found && fallback != kNoNode) {
+    path_.clear();
+    for (NodeId x = fallback; x != r.at; x = parent_[x]) path_.push_back(x);
+    path_.push_back(r.at);
+    side_claim_.assign(path_.begin(), path_.end());
+    side_claim_.insert(side_claim_.end(), claim.begin() + 1, claim.end());
+    std::reverse(path_.begin(), path_.end());
+    for (std::size_t k = 1; k < path_.size(); ++k) {
+      const int c = table_.corridor_of(path_[k]);
+      if (c >= 0 && !safety_.holds(r.id, c))
+        safety_.grant(r.id, c, table_.step_direction(c, path_[k - 1], path_[k]));
+    }
+    safety_.set_claim(r.id, side_claim_);
+    found = true;
+  }
+  for (NodeId x : bfs_) parent_[x] = kNoNode;
+  if (!found) {
+    safety_.set_claim(r.id, claim);
+    return false;
+  }
+  take(r.id, path_);
+  plan.paths[r.id] = path_;
+  return true;
 }
 
 void CorridorPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) {
@@ -120,6 +238,27 @@ void CorridorPlanner::plan_core(const planning::PlanningContext& ctx, planning::
     build_claim(r, claims_[r.id]);
     safety_.set_claim(r.id, claims_[r.id]);
   }
+  if (taken_.size() != ctx.map->node_count()) taken_.assign(ctx.map->node_count(), kNoRobot);
+  for (NodeId v : taken_list_) taken_[v] = kNoRobot;
+  taken_list_.clear();
+  last_path_.resize(n);
+  commit_.resize(n);
+  for (const planning::RobotView& r : ctx.robots) {
+    // What is left of the path given last time (none for robots deferral moves now).
+    std::vector<NodeId>& c = commit_[r.id];
+    c.clear();
+    const std::vector<NodeId>& last = last_path_[r.id];
+    auto here = std::find(last.begin(), last.end(), r.at);
+    if (here == last.end() || !plan.paths[r.id].empty() || !allow_routing(r)) continue;
+    const routing::NodeSet& held = held_by_others(r.id);
+    c.push_back(r.at);
+    for (auto it = here + 1; it != last.end(); ++it) {
+      if (held.contains(*it) || taken_[*it] != kNoRobot) break;
+      c.push_back(*it);
+    }
+    if (c.size() < 2) c.clear();
+    take(r.id, c);
+  }
   release_finished_grants(ctx);
 
   // Robots holding grants first (they must drain their corridors), then the longest on its task.
@@ -128,8 +267,8 @@ void CorridorPlanner::plan_core(const planning::PlanningContext& ctx, planning::
   std::vector<RobotId> order = get_priorities(all, planning::Heuristic::kTaskStartTime);
   std::stable_partition(order.begin(), order.end(),
                         [&](RobotId id) { return !safety_.grants_of(id).empty(); });
-  reserved_.clear();
   for (RobotId id : order) assign(ctx.robots[id], plan);
+  for (std::size_t i = 0; i < n; ++i) last_path_[i] = plan.paths[i];
 }
 
 planning::PlannerInfo corridor_planner_info() {
@@ -138,6 +277,12 @@ planning::PlannerInfo corridor_planner_info() {
        planning::ParamType::kInt,
        "12",
        "stopping places tried back from the furthest free node before a robot waits where it is",
+       {}},
+      {"aside_nodes",
+       planning::ParamType::kInt,
+       "64",
+       "nodes searched for a place to step aside to when a robot stands in a cycle of waiting "
+       "(0: never step aside)",
        {}},
   };
   for (auto& d : planning::deferral_param_specs(false)) p.push_back(d);
@@ -148,6 +293,7 @@ planning::PlannerInfo corridor_planner_info() {
           std::move(p), [](const planning::ParamValues& v) -> std::unique_ptr<planning::Planner> {
             CorridorOptions o;
             o.stop_candidates = v.get_int("stop_candidates");
+            o.aside_nodes = v.get_int("aside_nodes");
             return std::make_unique<CorridorPlanner>(o, planning::deferral_params_from(v));
           }};
 }

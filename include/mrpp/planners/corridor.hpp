@@ -102,6 +102,8 @@ class CorridorSafety {
   /// True when no cycle of the wait-for relation is reachable from r: r can finish its claim
   /// after the robots it (transitively) waits for have finished theirs.
   bool completable(RobotId r);
+  /// Is v on the claim (beyond where it stands) of a robot other than `self`?
+  bool on_claim_of_other(RobotId self, NodeId v) const;
   /// Every robot completable: the state is safe.
   bool safe();
 
@@ -125,6 +127,8 @@ struct CorridorOptions {
   /// At most this many stopping places are tried back from the furthest free node (the others
   /// are: the robot stays where it is).
   int stop_candidates = 12;
+  /// Nodes searched (breadth-first) for a place to step aside to.
+  int aside_nodes = 64;
 };
 
 class CorridorPlanner final : public planning::BasePlanner {
@@ -135,6 +139,7 @@ class CorridorPlanner final : public planning::BasePlanner {
     BasePlanner::reset();
     table_for_ = nullptr;
     sized_robots_ = 0;
+    last_path_.clear();
   }
 
   /// For tests: the safety model as the last instance left it.
@@ -148,6 +153,9 @@ class CorridorPlanner final : public planning::BasePlanner {
   void build_claim(const planning::RobotView& r, std::vector<NodeId>& claim);
   void release_finished_grants(const planning::PlanningContext& ctx);
   void assign(const planning::RobotView& r, planning::Plan& plan);
+  bool step_aside(const planning::RobotView& r, planning::Plan& plan);
+  /// Marks nodes as on robot r's path this instance.
+  void take(RobotId r, std::span<const NodeId> nodes);
 
   CorridorOptions opt_;
   CorridorTable table_;
@@ -155,11 +163,14 @@ class CorridorPlanner final : public planning::BasePlanner {
   CorridorSafety safety_;
   std::vector<std::vector<NodeId>> claims_;
   std::vector<std::size_t> route_len_;  // per robot: how much of its claim is its route
-  std::vector<NodeId> reserved_;
   std::vector<NodeId> path_;
   std::vector<std::pair<int, int>> new_grants_;  // (corridor, direction) met along the path
   std::vector<std::size_t> grants_needed_;       // per path node: new grants needed up to it
   std::size_t sized_robots_ = 0;
+  std::vector<NodeId> parent_, bfs_, side_claim_;
+  std::vector<RobotId> taken_;  // per node: the robot whose path (or kept path) has it
+  std::vector<NodeId> taken_list_;
+  std::vector<std::vector<NodeId>> last_path_, commit_;
 };
 
 planning::PlannerInfo corridor_planner_info();

@@ -172,6 +172,15 @@ bool CorridorSafety::completable(RobotId r) {
   return ok;
 }
 
+bool CorridorSafety::on_claim_of_other(RobotId self, NodeId v) const {
+  for (RobotId j = 0; j < claim_.size(); ++j) {
+    if (j == self) continue;
+    const auto& c = claim_[j];
+    if (c.size() > 1 && std::find(c.begin() + 1, c.end(), v) != c.end()) return true;
+  }
+  return false;
+}
+
 bool CorridorSafety::safe() {
   for (RobotId r = 0; r < claim_.size(); ++r) {
     if (!completable(r)) return false;
