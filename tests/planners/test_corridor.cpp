@@ -1,0 +1,520 @@
+// The Corridor Planner (mrpp/planners/corridor.hpp): hand-worked corridor cases drawn below, and a
+// property test of its safety model against an independent brute-force search of every
+// interleaving of robot moves on small random corridor maps.
+//
+// The rules the hand working applies:
+//  1. A robot's claim is its empty-map shortest route to its goal, and, when the goal lies in a
+//     dead end, the way back out to the mouth.
+//  2. i waits for j when j stands on i's claim (after where i stands) or j holds a corridor i's
+//     claim enters that cannot be shared (dead ends: any other holder; through corridors: the
+//     opposite direction). A robot is completable when no cycle of waiting is reachable from it.
+//  3. Robots holding grants are planned first, then by task start time. Each walks its route over
+//     free nodes, taking a grant at each corridor it may share; it stops at the furthest node from
+//     which (with those grants) it is completable; stopping nowhere beyond, it stays.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <queue>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "mrpp/map/map.hpp"
+#include "mrpp/planners/corridor.hpp"
+#include "mrpp/planning/planner.hpp"
+#include "mrpp/routing/permissions.hpp"
+#include "support/ascii_map.hpp"
+
+namespace {
+
+using mrpp::kNoNode;
+using mrpp::kNoRobot;
+using mrpp::NodeId;
+using mrpp::RobotId;
+using mrpp::map::Map;
+using mrpp::planners::CorridorOptions;
+using mrpp::planners::CorridorPlanner;
+using mrpp::planners::CorridorSafety;
+using mrpp::planners::CorridorTable;
+using mrpp::planning::DeferralParams;
+using mrpp::planning::Plan;
+using mrpp::planning::PlanningContext;
+using mrpp::planning::RobotView;
+using Names = std::vector<std::string>;
+
+struct RobotSetup {
+  std::string name{}, at{}, goal{};
+  std::string leaving{};
+  double task_start = 0.0;
+  bool planned = false;
+};
+
+class Scene {
+ public:
+  explicit Scene(const std::string& picture)
+      : map_(mrpp::test::ascii_map("corridor test", picture)),
+        perms_(mrpp::routing::EdgePermissions::all(map_)) {}
+  RobotId add(const RobotSetup& s) {
+    names_.push_back(s.name);
+    profiles_.push_back({});
+    RobotView v;
+    v.id = static_cast<RobotId>(robots_.size());
+    v.name = &names_.back();
+    v.profile = &profiles_.back();
+    v.permissions = &perms_;
+    v.at = id(s.at);
+    v.leaving = s.leaving.empty() ? kNoNode : id(s.leaving);
+    v.goal = s.goal.empty() ? kNoNode : id(s.goal);
+    v.task_start_time = s.task_start;
+    v.planned_for_task = s.planned;
+    robots_.push_back(v);
+    return v.id;
+  }
+  /// Moves a robot (between instances, as the simulator would).
+  void place(RobotId r, const std::string& at, const std::string& leaving = "") {
+    robots_[r].at = id(at);
+    robots_[r].leaving = leaving.empty() ? kNoNode : id(leaving);
+    robots_[r].planned_for_task = true;
+  }
+  PlanningContext ctx(double t = 0.0) const { return {&map_, t, robots_}; }
+  NodeId id(const std::string& n) const { return map_.node_id(n); }
+  Names names(const std::vector<NodeId>& nodes) const {
+    Names out;
+    for (NodeId n : nodes) out.push_back(map_.node(n).name);
+    return out;
+  }
+  const Map& map() const { return map_; }
+
+ private:
+  Map map_;
+  mrpp::routing::EdgePermissions perms_;
+  std::deque<std::string> names_;
+  std::deque<mrpp::routing::RobotProfile> profiles_;
+  std::vector<RobotView> robots_;
+};
+
+CorridorPlanner make_planner() {
+  DeferralParams d;
+  d.enabled = false;  // the cases below are about the corridor rules alone
+  return CorridorPlanner(CorridorOptions{}, d);
+}
+
+/// Paths never share a node and never enter a node another robot holds.
+void expect_disjoint(const PlanningContext& ctx, const Plan& plan) {
+  std::map<NodeId, RobotId> used;
+  for (const RobotView& r : ctx.robots) {
+    used[r.at] = r.id;
+    if (r.leaving != kNoNode) used[r.leaving] = r.id;
+  }
+  for (const RobotView& r : ctx.robots) {
+    const auto& p = plan.paths[r.id];
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      auto [it, fresh] = used.emplace(p[k], r.id);
+      EXPECT_TRUE(fresh || it->second == r.id)
+          << *r.name << " drives through " << ctx.map->node(p[k]).name << " used by "
+          << *ctx.robots[it->second].name;
+    }
+  }
+}
+
+// ---- 1. a dead-end row: one robot at a time, the others wait off its way out -------------------
+
+// h3 is the only branching node: h1-h2, h4-h5 and d1-d2-d3 are dead-end corridors off it.
+const char* const kDeadEnd = R"(
+h1-----h2-----h3-----h4-----h5
+              |
+              d1
+              |
+              d2
+              |
+              d3
+)";
+
+// A at h1 -> d3 (task start 0), B at h5 -> d2 (task start 1). Nobody holds a grant, so A goes
+// first: its claim h1 h2 h3 d1 d2 d3 d2 d1 h3 is free, it takes the grants of h1..h2 (standing in
+// it) and d1..d3, and stops at its goal d3 (completable: nobody stands on d3 d2 d1 h3).
+// B: h4 (grant of h4..h5, which nobody else holds), then h3, taken by A's path: it stops at h4.
+// There, B waits for A (A holds the dead end d1..d3) but A does not wait for B (h4 is not on
+// A's claim): completable, so B drives h5 -> h4 and waits there, off A's way.
+TEST(CorridorHandWorked, DeadEndIsGrantedToOneRobotAndTheOtherWaitsOffItsWay) {
+  Scene s(kDeadEnd);
+  const RobotId a = s.add({"A", "h1", "d3", "", 0.0});
+  const RobotId b = s.add({"B", "h5", "d2", "", 1.0});
+  CorridorPlanner p = make_planner();
+  const Plan plan = p.plan(s.ctx());
+  expect_disjoint(s.ctx(), plan);
+  EXPECT_EQ(s.names(plan.paths[a]), (Names{"h1", "h2", "h3", "d1", "d2", "d3"}));
+  EXPECT_EQ(s.names(plan.paths[b]), (Names{"h5", "h4"}));
+  const int row = p.table().corridor_of(s.id("d1"));
+  ASSERT_GE(row, 0);
+  EXPECT_TRUE(p.table().exclusive(row));
+  EXPECT_EQ(p.table().mouth(row), s.id("h3"));
+  EXPECT_EQ(p.safety().holders(row), (std::vector<RobotId>{a}));
+}
+
+// The next instance: A at d2 (driving on to d3), B at h4 at rest. B's walk: h3 is free now, d1 is
+// in the dead end A holds: no grant. Furthest: h3. From h3 B would wait for A (the grant), and A
+// for B (B would stand on h3, on A's way back out: d2 d3 d2 d1 h3): a cycle, so B may not stop on
+// h3, and there is nothing between h4 and h3: B stays at h4. A keeps the rest of its path.
+TEST(CorridorHandWorked, NoRobotWaitsOnTheMouthOfARowAnotherHolds) {
+  Scene s(kDeadEnd);
+  const RobotId a = s.add({"A", "h1", "d3", "", 0.0});
+  const RobotId b = s.add({"B", "h5", "d2", "", 1.0});
+  CorridorPlanner p = make_planner();
+  (void)p.plan(s.ctx());
+  s.place(a, "d2", "d1");
+  s.place(b, "h4");
+  const Plan plan = p.plan(s.ctx(10.0));
+  expect_disjoint(s.ctx(10.0), plan);
+  EXPECT_EQ(s.names(plan.paths[a]), (Names{"d2", "d3"}));
+  EXPECT_TRUE(plan.paths[b].empty());
+  std::vector<RobotId> w;
+  p.safety().waits_for(b, w);
+  EXPECT_EQ(w, (std::vector<RobotId>{a}));
+}
+
+// ---- 2. a through corridor: convoys one way, never head-on ----------------------------------
+
+// a4 and b3 branch (three neighbours each); r1-r2 is a through corridor between them; the loops
+// a1 a2 a3 and b1 b2 b4 hang off a4 and b3.
+const char* const kThrough = R"(
+a1-----a2                   b1-----b2
+|      |                    |      |
+a3-----a4-----r1-----r2-----b3-----b4
+)";
+
+// Instance 1: A at a4 -> b1 (task start 0), C at a3 -> b1's neighbour b2 (task start 1).
+// A: r1 (grant of r1..r2 eastwards), r2, b3, b1 (grant of the loop b1..b4): all free; at its goal
+// b1 its claim is empty, so it is completable there: path a4 r1 r2 b3 b1. C: a4 is on A's path:
+// C stays.
+// Instance 2: A at r2 (coming from r1, which it still holds), C at a3. C: a4, then r1 (held):
+// furthest a4, where C waits for A (standing on r2, on C's claim), which is completable: C drives
+// to a4. Instance 3: A at b3 (coming from r2), C at a4: r1 is in the corridor A holds eastwards;
+// C goes east too, so it joins the convoy; r2 is held: C stops at r1.
+TEST(CorridorHandWorked, SameDirectionRobotsFollowAsAConvoy) {
+  Scene s(kThrough);
+  const RobotId a = s.add({"A", "a4", "b1", "", 0.0});
+  const RobotId c = s.add({"C", "a3", "b2", "", 1.0});
+  CorridorPlanner p = make_planner();
+  Plan plan = p.plan(s.ctx());
+  expect_disjoint(s.ctx(), plan);
+  EXPECT_EQ(s.names(plan.paths[a]), (Names{"a4", "r1", "r2", "b3", "b1"}));
+  EXPECT_TRUE(plan.paths[c].empty());
+  const int row = p.table().corridor_of(s.id("r1"));
+  ASSERT_GE(row, 0);
+  EXPECT_FALSE(p.table().exclusive(row));
+  const int east = p.table().step_direction(row, s.id("a4"), s.id("r1"));
+  ASSERT_NE(east, 0);
+  EXPECT_EQ(p.table().step_direction(row, s.id("r2"), s.id("b3")), east);
+  EXPECT_EQ(p.safety().direction(a, row), east);
+
+  s.place(a, "r2", "r1");
+  plan = p.plan(s.ctx(5.0));
+  expect_disjoint(s.ctx(5.0), plan);
+  EXPECT_EQ(s.names(plan.paths[c]), (Names{"a3", "a4"}));
+
+  s.place(a, "b3", "r2");
+  s.place(c, "a4");
+  plan = p.plan(s.ctx(10.0));
+  expect_disjoint(s.ctx(10.0), plan);
+  EXPECT_EQ(s.names(plan.paths[c]), (Names{"a4", "r1"}));
+  EXPECT_EQ(p.safety().holders(row), (std::vector<RobotId>{a, c}));
+  EXPECT_EQ(p.safety().direction(c, row), east);
+}
+
+// A at a4 -> b1 (task start 0) takes r1..r2 eastwards (as above). D at b4 -> a3 (task start 1)
+// goes west: its walk reaches b3, which is on A's path, so it stays; it waits for A, whose grant
+// it cannot share (opposite direction), and A, at its goal, waits for nobody.
+TEST(CorridorHandWorked, OppositeDirectionsNeverShareACorridor) {
+  Scene s(kThrough);
+  const RobotId a = s.add({"A", "a4", "b1", "", 0.0});
+  const RobotId d = s.add({"D", "b4", "a3", "", 1.0});
+  CorridorPlanner p = make_planner();
+  Plan plan = p.plan(s.ctx());
+  expect_disjoint(s.ctx(), plan);
+  EXPECT_EQ(s.names(plan.paths[a]), (Names{"a4", "r1", "r2", "b3", "b1"}));
+  EXPECT_TRUE(plan.paths[d].empty());
+  const int row = p.table().corridor_of(s.id("r1"));
+  const int east = p.table().step_direction(row, s.id("a4"), s.id("r1"));
+  ASSERT_NE(east, 0);
+  EXPECT_FALSE(p.safety().compatible(d, row, -east));
+  EXPECT_TRUE(p.safety().compatible(d, row, east));
+  std::vector<RobotId> w;
+  p.safety().waits_for(d, w);
+  EXPECT_EQ(w, (std::vector<RobotId>{a}));
+}
+
+// ---- 3. the safety model against brute force ------------------------------------------------
+
+// A random connected map of 7..12 nodes: a random tree with one or two chords, so it has dead
+// ends, through corridors and branching nodes.
+Map random_map(std::mt19937& rng) {
+  std::uniform_int_distribution<int> size(7, 12);
+  const int n = size(rng);
+  mrpp::map::MapBuilder b("random corridor map");
+  for (int i = 0; i < n; ++i) b.add_node(fmt::format("n{}", i), 3.0 * (i % 4), 3.0 * (i / 4));
+  std::set<std::pair<int, int>> edges;
+  for (int i = 1; i < n; ++i) {
+    const int j = std::uniform_int_distribution<int>(0, i - 1)(rng);
+    edges.insert({j, i});
+  }
+  const int chords = std::uniform_int_distribution<int>(0, 2)(rng);
+  for (int k = 0; k < chords; ++k) {
+    const int i = std::uniform_int_distribution<int>(0, n - 1)(rng);
+    const int j = std::uniform_int_distribution<int>(0, n - 1)(rng);
+    if (i != j) edges.insert({std::min(i, j), std::max(i, j)});
+  }
+  for (auto [i, j] : edges) b.add_two_way_edge(fmt::format("n{}", i), fmt::format("n{}", j));
+  return std::move(b).build();
+}
+
+std::vector<NodeId> bfs_path(const Map& m, NodeId from, NodeId to) {
+  std::vector<NodeId> parent(m.node_count(), kNoNode);
+  std::queue<NodeId> q;
+  q.push(from);
+  parent[from] = from;
+  while (!q.empty()) {
+    const NodeId u = q.front();
+    q.pop();
+    if (u == to) break;
+    for (const auto& a : m.arcs(u)) {
+      if (parent[a.to] == kNoNode) {
+        parent[a.to] = u;
+        q.push(a.to);
+      }
+    }
+  }
+  std::vector<NodeId> path;
+  for (NodeId x = to; x != from; x = parent[x]) path.push_back(x);
+  path.push_back(from);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+struct ModelRobot {
+  std::vector<NodeId> claim;
+  std::vector<std::pair<int, int>> grants;  // corridor, direction
+};
+
+/// Independent brute force over the model's moves: a robot steps to the next node of its claim
+/// when no other robot stands there; stepping into a corridor it does not hold, it takes it if
+/// every other holder goes the same way through a shareable corridor; stepping out of a corridor
+/// it lets it go; at the end of its claim it leaves (the Banker's "finishes"). True when some
+/// order of steps lets every robot finish.
+bool all_can_finish(const CorridorTable& t, const std::vector<ModelRobot>& robots) {
+  struct State {
+    std::vector<int> index;                   // along the claim; -1: finished
+    std::vector<std::vector<int>> held, dir;  // per robot, sorted by corridor
+    bool operator<(const State& o) const {
+      return std::tie(index, held, dir) < std::tie(o.index, o.held, o.dir);
+    }
+  };
+  State start;
+  for (const ModelRobot& r : robots) {
+    start.index.push_back(r.claim.size() <= 1 ? -1 : 0);
+    std::vector<std::pair<int, int>> g = r.grants;
+    std::sort(g.begin(), g.end());
+    start.held.emplace_back();
+    start.dir.emplace_back();
+    for (auto [c, d] : g) {
+      start.held.back().push_back(c);
+      start.dir.back().push_back(d);
+    }
+    if (start.index.back() < 0) start.held.back().clear(), start.dir.back().clear();
+  }
+  std::set<State> seen{start};
+  std::vector<State> stack{start};
+  while (!stack.empty()) {
+    State s = stack.back();
+    stack.pop_back();
+    if (std::all_of(s.index.begin(), s.index.end(), [](int i) { return i < 0; })) return true;
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      if (s.index[i] < 0) continue;
+      const auto& claim = robots[i].claim;
+      const std::size_t k = static_cast<std::size_t>(s.index[i]);
+      const NodeId from = claim[k], to = claim[k + 1];
+      bool free = true;
+      for (std::size_t j = 0; j < robots.size(); ++j) {
+        if (j != i && s.index[j] >= 0 &&
+            robots[j].claim[static_cast<std::size_t>(s.index[j])] == to)
+          free = false;
+      }
+      if (!free) continue;
+      State n = s;
+      auto& held = n.held[i];
+      auto& dir = n.dir[i];
+      const int cf = t.corridor_of(from), ct = t.corridor_of(to);
+      if (ct >= 0 && std::find(held.begin(), held.end(), ct) == held.end()) {
+        const int d = t.step_direction(ct, from, to);
+        bool ok = true;
+        for (std::size_t j = 0; j < robots.size(); ++j) {
+          if (j == i) continue;
+          for (std::size_t g = 0; g < n.held[j].size(); ++g) {
+            if (n.held[j][g] == ct && (t.exclusive(ct) || d == 0 || n.dir[j][g] != d)) ok = false;
+          }
+        }
+        if (!ok) continue;
+        held.push_back(ct);
+        dir.push_back(d);
+      }
+      if (cf >= 0 && cf != ct) {
+        auto it = std::find(held.begin(), held.end(), cf);
+        if (it != held.end()) {
+          dir.erase(dir.begin() + (it - held.begin()));
+          held.erase(it);
+        }
+      }
+      if (k + 2 == claim.size()) {
+        n.index[i] = -1;
+        held.clear();
+        dir.clear();
+      } else {
+        n.index[i] = static_cast<int>(k + 1);
+      }
+      // Keep the grant lists sorted so equal states compare equal.
+      std::vector<std::pair<int, int>> g;
+      for (std::size_t x = 0; x < held.size(); ++x) g.emplace_back(held[x], dir[x]);
+      std::sort(g.begin(), g.end());
+      held.clear();
+      dir.clear();
+      for (auto [c, d] : g) held.push_back(c), dir.push_back(d);
+      if (seen.insert(n).second) stack.push_back(std::move(n));
+    }
+  }
+  return false;
+}
+
+/// A random state of 2..4 robots at distinct nodes, each claiming its shortest way to a random
+/// goal; robots in a corridor hold it, and some hold the first corridor ahead, where the grant
+/// rules allow.
+std::vector<ModelRobot> random_state(std::mt19937& rng, const Map& m, const CorridorTable& t,
+                                     CorridorSafety& safety) {
+  const int count = std::uniform_int_distribution<int>(2, 4)(rng);
+  std::vector<NodeId> nodes(m.node_count());
+  for (NodeId v = 0; v < nodes.size(); ++v) nodes[v] = v;
+  std::shuffle(nodes.begin(), nodes.end(), rng);
+  std::vector<ModelRobot> robots(static_cast<std::size_t>(count));
+  safety.reset(t, robots.size());
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const NodeId at = nodes[i];
+    NodeId goal = nodes[std::uniform_int_distribution<std::size_t>(0, nodes.size() - 1)(rng)];
+    robots[i].claim = goal == at ? std::vector<NodeId>{at} : bfs_path(m, at, goal);
+    safety.set_claim(static_cast<RobotId>(i), robots[i].claim);
+  }
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const auto& claim = robots[i].claim;
+    const RobotId r = static_cast<RobotId>(i);
+    auto try_grant = [&](int c) {
+      const int d = t.way_direction(c, claim);
+      if (safety.holds(r, c) || !safety.compatible(r, c, d)) return false;
+      safety.grant(r, c, d);
+      robots[i].grants.emplace_back(c, d);
+      return true;
+    };
+    const int here = t.corridor_of(claim[0]);
+    if (here >= 0 && !try_grant(here)) {  // two robots stand in one corridor against the rules
+      robots.clear();
+      return robots;
+    }
+    if (std::bernoulli_distribution(0.5)(rng)) {
+      for (std::size_t k = 1; k < claim.size(); ++k) {
+        const int c = t.corridor_of(claim[k]);
+        if (c >= 0 && c != here) {
+          try_grant(c);
+          break;
+        }
+      }
+    }
+  }
+  return robots;
+}
+
+// Whenever the model calls a state safe, some order of moves lets every robot finish.
+TEST(CorridorSafetyModel, NeverCallsAStateSafeThatBruteForceFindsDeadlocked) {
+  std::mt19937 rng(20261218);
+  int safe_states = 0, unsafe_states = 0, unsafe_but_finishable = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const Map m = random_map(rng);
+    const CorridorTable t(m);
+    CorridorSafety safety;
+    const std::vector<ModelRobot> robots = random_state(rng, m, t, safety);
+    if (robots.empty()) continue;
+    const bool finishable = all_can_finish(t, robots);
+    if (safety.safe()) {
+      ++safe_states;
+      EXPECT_TRUE(finishable) << "trial " << trial << ": called safe, but deadlocked";
+    } else {
+      ++unsafe_states;
+      unsafe_but_finishable += finishable ? 1 : 0;
+    }
+  }
+  // Both verdicts occur, so the test says something; the model may be cautious (it calls some
+  // finishable states unsafe), never reckless.
+  EXPECT_GT(safe_states, 100);
+  EXPECT_GT(unsafe_states, 20);
+  RecordProperty("unsafe_but_finishable", unsafe_but_finishable);
+}
+
+// The planner's use: from a safe state, one robot moves forward along its claim (taking the
+// corridors it passes where the rules allow); when the model finds that robot completable
+// afterwards, the whole state after the move is one from which every robot can finish.
+TEST(CorridorSafetyModel, AMoveThatLeavesTheMoverCompletableKeepsTheStateSafe) {
+  std::mt19937 rng(7);
+  int checked = 0, refused = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    const Map m = random_map(rng);
+    const CorridorTable t(m);
+    CorridorSafety safety;
+    std::vector<ModelRobot> robots = random_state(rng, m, t, safety);
+    if (robots.empty() || !safety.safe()) continue;
+    const std::size_t i = std::uniform_int_distribution<std::size_t>(0, robots.size() - 1)(rng);
+    ModelRobot& r = robots[i];
+    if (r.claim.size() < 2) continue;
+    const std::size_t stop = std::uniform_int_distribution<std::size_t>(1, r.claim.size() - 1)(rng);
+    bool possible = true;
+    for (std::size_t k = 1; k <= stop && possible; ++k) {
+      for (std::size_t j = 0; j < robots.size(); ++j) {
+        if (j != i && robots[j].claim.front() == r.claim[k]) possible = false;
+      }
+      const int c = t.corridor_of(r.claim[k]);
+      if (c < 0 || safety.holds(static_cast<RobotId>(i), c)) continue;
+      const int d = t.step_direction(c, r.claim[k - 1], r.claim[k]);
+      if (!safety.compatible(static_cast<RobotId>(i), c, d)) {
+        possible = false;
+      } else {
+        safety.grant(static_cast<RobotId>(i), c, d);
+        r.grants.emplace_back(c, d);
+      }
+    }
+    if (!possible) continue;
+    // Corridors it has left behind are let go, as the planner does.
+    const int now_in = t.corridor_of(r.claim[stop]);
+    for (auto it = r.grants.begin(); it != r.grants.end();) {
+      bool ahead = it->first == now_in;
+      for (std::size_t k = stop; k < r.claim.size() && !ahead; ++k)
+        ahead = t.corridor_of(r.claim[k]) == it->first && k == stop + 1;
+      if (!ahead) {
+        safety.release(static_cast<RobotId>(i), it->first);
+        it = r.grants.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    r.claim.erase(r.claim.begin(), r.claim.begin() + static_cast<std::ptrdiff_t>(stop));
+    safety.set_claim(static_cast<RobotId>(i), r.claim);
+    if (!safety.completable(static_cast<RobotId>(i))) {
+      ++refused;
+      continue;
+    }
+    ++checked;
+    EXPECT_TRUE(all_can_finish(t, robots)) << "trial " << trial;
+  }
+  EXPECT_GT(checked, 200);
+  EXPECT_GT(refused, 5);
+}
+
+}  // namespace
