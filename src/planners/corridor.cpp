@@ -120,7 +120,13 @@ void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan)
     safety_.set_claim(r.id, std::span<const NodeId>(claim).subspan(k));
     for (std::size_t g = 0; g < grants_needed_[k]; ++g)
       safety_.grant(r.id, new_grants_[g].first, new_grants_[g].second);
-    if (safety_.completable(r.id)) {
+    // Robots wait off the others' ways: a stop on another robot's claim is taken only at the
+    // goal, or behind a robot going the same way in a through corridor (a convoy).
+    const int c = table_.corridor_of(claim[k]);
+    const bool may_wait = k + 1 == route_len || !opt_.wait_off_claims ||
+                          (c >= 0 && !table_.exclusive(c)) ||
+                          !safety_.on_claim_of_other(r.id, claim[k]);
+    if (may_wait && safety_.completable(r.id)) {
       stop = k;
       break;
     }
@@ -227,7 +233,7 @@ bool CorridorPlanner::step_aside(const planning::RobotView& r, planning::Plan& p
 void CorridorPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) {
   const std::size_t n = ctx.robots.size();
   if (table_for_ != ctx.map || sized_robots_ != n) {
-    table_ = CorridorTable(*ctx.map);
+    table_ = CorridorTable(*ctx.map, opt_.share_dead_ends);
     table_for_ = ctx.map;
     safety_.reset(table_, n);
     sized_robots_ = n;
@@ -284,6 +290,16 @@ planning::PlannerInfo corridor_planner_info() {
        "nodes searched for a place to step aside to when a robot stands in a cycle of waiting "
        "(0: never step aside)",
        {}},
+      {"wait_off_claims",
+       planning::ParamType::kBool,
+       "false",
+       "robots stop only where no other robot's claim passes (but at their goal or in a convoy)",
+       {}},
+      {"share_dead_ends",
+       planning::ParamType::kBool,
+       "true",
+       "dead ends shared by several robots, ordered by the safety check (false: one at a time)",
+       {}},
   };
   for (auto& d : planning::deferral_param_specs(false)) p.push_back(d);
   return {"corridor", "Corridor",
@@ -294,6 +310,8 @@ planning::PlannerInfo corridor_planner_info() {
             CorridorOptions o;
             o.stop_candidates = v.get_int("stop_candidates");
             o.aside_nodes = v.get_int("aside_nodes");
+            o.wait_off_claims = v.get_bool("wait_off_claims");
+            o.share_dead_ends = v.get_bool("share_dead_ends");
             return std::make_unique<CorridorPlanner>(o, planning::deferral_params_from(v));
           }};
 }

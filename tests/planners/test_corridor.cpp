@@ -97,10 +97,12 @@ class Scene {
   std::vector<RobotView> robots_;
 };
 
-CorridorPlanner make_planner() {
+CorridorPlanner make_planner(bool share_dead_ends = true) {
   DeferralParams d;
   d.enabled = false;  // the cases below are about the corridor rules alone
-  return CorridorPlanner(CorridorOptions{}, d);
+  CorridorOptions o;
+  o.share_dead_ends = share_dead_ends;
+  return CorridorPlanner(o, d);
 }
 
 /// Paths never share a node and never enter a node another robot holds.
@@ -140,11 +142,12 @@ h1-----h2-----h3-----h4-----h5
 // B: h4 (grant of h4..h5, which nobody else holds), then h3, taken by A's path: it stops at h4.
 // There, B waits for A (A holds the dead end d1..d3) but A does not wait for B (h4 is not on
 // A's claim): completable, so B drives h5 -> h4 and waits there, off A's way.
+// (With dead ends granted one at a time, share_dead_ends=false.)
 TEST(CorridorHandWorked, DeadEndIsGrantedToOneRobotAndTheOtherWaitsOffItsWay) {
   Scene s(kDeadEnd);
   const RobotId a = s.add({"A", "h1", "d3", "", 0.0});
   const RobotId b = s.add({"B", "h5", "d2", "", 1.0});
-  CorridorPlanner p = make_planner();
+  CorridorPlanner p = make_planner(false);
   const Plan plan = p.plan(s.ctx());
   expect_disjoint(s.ctx(), plan);
   EXPECT_EQ(s.names(plan.paths[a]), (Names{"h1", "h2", "h3", "d1", "d2", "d3"}));
@@ -156,15 +159,17 @@ TEST(CorridorHandWorked, DeadEndIsGrantedToOneRobotAndTheOtherWaitsOffItsWay) {
   EXPECT_EQ(p.safety().holders(row), (std::vector<RobotId>{a}));
 }
 
-// The next instance: A at d2 (driving on to d3), B at h4 at rest. B's walk: h3 is free now, d1 is
-// in the dead end A holds: no grant. Furthest: h3. From h3 B would wait for A (the grant), and A
-// for B (B would stand on h3, on A's way back out: d2 d3 d2 d1 h3): a cycle, so B may not stop on
-// h3, and there is nothing between h4 and h3: B stays at h4. A keeps the rest of its path.
+// The next instance: A at d2 (coming from d1, which it still holds; driving on to d3), B at h4
+// at rest.
+// With dead ends granted one at a time (share_dead_ends=false): B's walk reaches h3, then d1 is in
+// the dead end A holds: no grant. Furthest: h3. From h3 B would wait for A (the grant), and A for
+// B (B would stand on h3, on A's way back out: d3 d2 d1 h3): a cycle, so B may not stop on h3,
+// and there is nothing between h4 and h3: B stays at h4. A keeps the rest of its path.
 TEST(CorridorHandWorked, NoRobotWaitsOnTheMouthOfARowAnotherHolds) {
   Scene s(kDeadEnd);
   const RobotId a = s.add({"A", "h1", "d3", "", 0.0});
   const RobotId b = s.add({"B", "h5", "d2", "", 1.0});
-  CorridorPlanner p = make_planner();
+  CorridorPlanner p = make_planner(false);
   (void)p.plan(s.ctx());
   s.place(a, "d2", "d1");
   s.place(b, "h4");
@@ -175,6 +180,30 @@ TEST(CorridorHandWorked, NoRobotWaitsOnTheMouthOfARowAnotherHolds) {
   std::vector<RobotId> w;
   p.safety().waits_for(b, w);
   EXPECT_EQ(w, (std::vector<RobotId>{a}));
+}
+
+// The same instance with shared dead ends (the default): no grant conflict in d1..d3, only
+// positions. A is planned first and will stand at d3 (its claim from there: d3 d2 d1 h3). B's
+// walk: h3, then d1, which A still holds: furthest h3. From h3 B's claim h3 d1 d2 d1 h3 passes
+// nobody (A will stand on d3), while A's way out passes h3: A waits for B, B for nobody. So B
+// may go to h3 and then into the row ahead of A: the deeper robot leaves last.
+TEST(CorridorHandWorked, ASharedDeadEndIsLeftDeepestLast) {
+  Scene s(kDeadEnd);
+  const RobotId a = s.add({"A", "h1", "d3", "", 0.0});
+  const RobotId b = s.add({"B", "h5", "d2", "", 1.0});
+  CorridorPlanner p = make_planner(true);
+  (void)p.plan(s.ctx());
+  s.place(a, "d2", "d1");
+  s.place(b, "h4");
+  const Plan plan = p.plan(s.ctx(10.0));
+  expect_disjoint(s.ctx(10.0), plan);
+  EXPECT_EQ(s.names(plan.paths[a]), (Names{"d2", "d3"}));
+  EXPECT_EQ(s.names(plan.paths[b]), (Names{"h4", "h3"}));
+  std::vector<RobotId> w;
+  p.safety().waits_for(a, w);
+  EXPECT_EQ(w, (std::vector<RobotId>{b}));
+  p.safety().waits_for(b, w);
+  EXPECT_TRUE(w.empty());
 }
 
 // ---- 2. a through corridor: convoys one way, never head-on ----------------------------------
@@ -303,8 +332,8 @@ struct ModelRobot {
 /// Independent brute force over the model's moves: a robot steps to the next node of its claim
 /// when no other robot stands there; stepping into a corridor it does not hold, it takes it if
 /// every other holder goes the same way through a shareable corridor; stepping out of a corridor
-/// it lets it go; at the end of its claim it leaves (the Banker's "finishes"). True when some
-/// order of steps lets every robot finish.
+/// it lets it go (a shared dead end needs no agreement, only free nodes); at the end of its claim
+/// it leaves (the Banker's "finishes"). True when some order of steps lets every robot finish.
 bool all_can_finish(const CorridorTable& t, const std::vector<ModelRobot>& robots) {
   struct State {
     std::vector<int> index;                   // along the claim; -1: finished
@@ -354,7 +383,9 @@ bool all_can_finish(const CorridorTable& t, const std::vector<ModelRobot>& robot
         for (std::size_t j = 0; j < robots.size(); ++j) {
           if (j == i) continue;
           for (std::size_t g = 0; g < n.held[j].size(); ++g) {
-            if (n.held[j][g] == ct && (t.exclusive(ct) || d == 0 || n.dir[j][g] != d)) ok = false;
+            if (n.held[j][g] == ct && !t.shared(ct) &&
+                (t.exclusive(ct) || d == 0 || n.dir[j][g] != d))
+              ok = false;
           }
         }
         if (!ok) continue;
@@ -433,13 +464,14 @@ std::vector<ModelRobot> random_state(std::mt19937& rng, const Map& m, const Corr
   return robots;
 }
 
-// Whenever the model calls a state safe, some order of moves lets every robot finish.
+// Whenever the model calls a state safe, some order of moves lets every robot finish (dead ends
+// one at a time in odd trials, shared in even ones).
 TEST(CorridorSafetyModel, NeverCallsAStateSafeThatBruteForceFindsDeadlocked) {
   std::mt19937 rng(20261218);
   int safe_states = 0, unsafe_states = 0, unsafe_but_finishable = 0;
   for (int trial = 0; trial < 600; ++trial) {
     const Map m = random_map(rng);
-    const CorridorTable t(m);
+    const CorridorTable t(m, /*share_dead_ends=*/trial % 2 == 1);
     CorridorSafety safety;
     const std::vector<ModelRobot> robots = random_state(rng, m, t, safety);
     if (robots.empty()) continue;
@@ -467,7 +499,7 @@ TEST(CorridorSafetyModel, AMoveThatLeavesTheMoverCompletableKeepsTheStateSafe) {
   int checked = 0, refused = 0;
   for (int trial = 0; trial < 1500; ++trial) {
     const Map m = random_map(rng);
-    const CorridorTable t(m);
+    const CorridorTable t(m, /*share_dead_ends=*/trial % 2 == 1);
     CorridorSafety safety;
     std::vector<ModelRobot> robots = random_state(rng, m, t, safety);
     if (robots.empty() || !safety.safe()) continue;

@@ -44,13 +44,17 @@ namespace mrpp::planners {
 class CorridorTable {
  public:
   CorridorTable() = default;
-  explicit CorridorTable(const map::Map& m);
+  /// `share_dead_ends`: robots may stand in a dead end together (the safety check's positions
+  /// then order them, deepest last out); otherwise a dead end is granted to one robot at a time.
+  explicit CorridorTable(const map::Map& m, bool share_dead_ends = false);
 
   /// -1 for nodes in no corridor (branching nodes: the wide places).
   int corridor_of(NodeId v) const { return v < corridor_.size() ? corridor_[v] : -1; }
   std::size_t size() const { return exclusive_.size(); }
   /// Dead ends and loops hanging off one node: one robot at a time.
   bool exclusive(int c) const { return exclusive_[static_cast<std::size_t>(c)] != 0; }
+  /// A dead end robots may share (no grant conflicts there, only positions).
+  bool shared(int c) const { return shared_[static_cast<std::size_t>(c)] != 0; }
   /// Direction of the step u -> v through corridor c: +1 towards the chain's end, -1 towards its
   /// start, 0 when the step is not along c or c is exclusive.
   int step_direction(int c, NodeId u, NodeId v) const;
@@ -69,7 +73,7 @@ class CorridorTable {
   const map::Map* map_ = nullptr;
   std::vector<int> corridor_;
   std::vector<int> index_;  // per node: its index in its corridor's chain
-  std::vector<char> exclusive_;
+  std::vector<char> exclusive_, shared_;
   std::vector<NodeId> mouth_;
   std::vector<std::string> label_;
 };
@@ -114,7 +118,7 @@ class CorridorSafety {
   std::vector<std::vector<int>> grant_dir_;  // parallel to grants_
   std::vector<std::vector<RobotId>> holders_;
   std::vector<RobotId> standing_;  // per node: robot whose claim starts there
-  std::vector<NodeId> standing_list_;
+  std::vector<int> cover_;  // per node: claims that pass it (beyond where their robot stands)
   // Search state.
   std::vector<std::uint8_t> colour_;
   std::vector<RobotId> visited_;
@@ -129,6 +133,10 @@ struct CorridorOptions {
   int stop_candidates = 12;
   /// Nodes searched (breadth-first) for a place to step aside to.
   int aside_nodes = 64;
+  /// Stops only where no other robot's claim passes (but at the goal, or in a convoy).
+  bool wait_off_claims = false;
+  /// Dead ends shared by several robots (ordered by the safety check) instead of one at a time.
+  bool share_dead_ends = true;
 };
 
 class CorridorPlanner final : public planning::BasePlanner {

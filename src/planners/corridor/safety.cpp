@@ -7,11 +7,12 @@
 
 namespace mrpp::planners {
 
-CorridorTable::CorridorTable(const map::Map& m) : map_(&m) {
+CorridorTable::CorridorTable(const map::Map& m, bool share_dead_ends) : map_(&m) {
   const auto& cs = m.corridors();
   corridor_.assign(m.node_count(), -1);
   index_.assign(m.node_count(), -1);
   exclusive_.assign(cs.size(), 0);
+  shared_.assign(cs.size(), 0);
   mouth_.assign(cs.size(), kNoNode);
   label_.resize(cs.size());
   for (std::size_t c = 0; c < cs.size(); ++c) {
@@ -25,6 +26,7 @@ CorridorTable::CorridorTable(const map::Map& m) : map_(&m) {
     // Dead ends (entered and left by the same end) and loops off one node cannot be shared by
     // robots going different ways, and "the same way" has no meaning there: one robot at a time.
     exclusive_[c] = dead_a || dead_b || k.end_a == k.end_b;
+    shared_[c] = share_dead_ends && dead_a != dead_b;
     if (dead_a && !dead_b) mouth_[c] = k.end_b;
     if (dead_b && !dead_a) mouth_[c] = k.end_a;
     if (!dead_a && !dead_b && k.end_a == k.end_b) mouth_[c] = k.end_a;
@@ -64,16 +66,19 @@ void CorridorSafety::reset(const CorridorTable& table, std::size_t robots) {
   grant_dir_.assign(robots, {});
   holders_.assign(table.size(), {});
   standing_.assign(table.map() ? table.map()->node_count() : 0, kNoRobot);
+  cover_.assign(standing_.size(), 0);
   colour_.assign(robots, 0);
   edges_.assign(robots, {});
   visited_.clear();
 }
 
 void CorridorSafety::set_claim(RobotId r, std::span<const NodeId> claim) {
-  if (!claim_[r].empty() && standing_[claim_[r].front()] == r)
-    standing_[claim_[r].front()] = kNoRobot;
-  claim_[r].assign(claim.begin(), claim.end());
+  std::vector<NodeId>& mine = claim_[r];
+  if (!mine.empty() && standing_[mine.front()] == r) standing_[mine.front()] = kNoRobot;
+  for (std::size_t k = 1; k < mine.size(); ++k) --cover_[mine[k]];
+  mine.assign(claim.begin(), claim.end());
   if (!claim.empty()) standing_[claim.front()] = r;
+  for (std::size_t k = 1; k < mine.size(); ++k) ++cover_[mine[k]];
 }
 
 void CorridorSafety::grant(RobotId r, int corridor, int direction) {
@@ -105,6 +110,7 @@ int CorridorSafety::direction(RobotId r, int corridor) const {
 }
 
 bool CorridorSafety::compatible(RobotId r, int corridor, int dir) const {
+  if (table_->shared(corridor)) return true;
   for (RobotId j : holders_[static_cast<std::size_t>(corridor)]) {
     if (j == r) continue;
     if (table_->exclusive(corridor) || dir == 0 || direction(j, corridor) != dir) return false;
@@ -128,6 +134,7 @@ void CorridorSafety::waits_for(RobotId r, std::vector<RobotId>& out) const {
       continue;
     }
     previous = c;
+    if (table_->shared(c)) continue;
     int dir = 0;
     if (k > 0) dir = table_->step_direction(c, claim[k - 1], claim[k]);
     if (dir == 0 && k + 1 < claim.size()) dir = table_->step_direction(c, claim[k], claim[k + 1]);
@@ -173,12 +180,9 @@ bool CorridorSafety::completable(RobotId r) {
 }
 
 bool CorridorSafety::on_claim_of_other(RobotId self, NodeId v) const {
-  for (RobotId j = 0; j < claim_.size(); ++j) {
-    if (j == self) continue;
-    const auto& c = claim_[j];
-    if (c.size() > 1 && std::find(c.begin() + 1, c.end(), v) != c.end()) return true;
-  }
-  return false;
+  const auto& c = claim_[self];
+  const auto own = c.size() > 1 ? std::count(c.begin() + 1, c.end(), v) : 0;
+  return cover_[v] > own;
 }
 
 bool CorridorSafety::safe() {
