@@ -105,7 +105,10 @@ void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan)
                                   [&](const auto& g) { return g.first == c; });
     if (!have) {
       const int dir = table_.step_direction(c, claim[k - 1], v);
-      if (k > committed && !safety_.compatible(r.id, c, dir)) break;  // waits for the corridor
+      if (k > committed && !safety_.compatible(r.id, c, dir)) {  // waits for the corridor
+        queued_.emplace_back(c, r.id);
+        break;
+      }
       new_grants_.emplace_back(c, dir);
     }
     path_.push_back(v);
@@ -266,6 +269,7 @@ void CorridorPlanner::plan_core(const planning::PlanningContext& ctx, planning::
     take(r.id, c);
   }
   release_finished_grants(ctx);
+  queued_.clear();
 
   // Robots holding grants first (they must drain their corridors), then the longest on its task.
   std::vector<RobotId> all(n);
@@ -275,6 +279,26 @@ void CorridorPlanner::plan_core(const planning::PlanningContext& ctx, planning::
                         [&](RobotId id) { return !safety_.grants_of(id).empty(); });
   for (RobotId id : order) assign(ctx.robots[id], plan);
   for (std::size_t i = 0; i < n; ++i) last_path_[i] = plan.paths[i];
+  report(plan);
+}
+
+void CorridorPlanner::report(planning::Plan& plan) const {
+  for (std::size_t c = 0; c < table_.size(); ++c) {
+    const auto& h = safety_.holders(static_cast<int>(c));
+    if (h.empty()) continue;
+    planning::Plan::Grant g{table_.label(static_cast<int>(c)), 0, h};
+    if (!table_.exclusive(static_cast<int>(c)))
+      g.direction = safety_.direction(h.front(), static_cast<int>(c));
+    std::sort(g.robots.begin(), g.robots.end());
+    plan.grants.push_back(std::move(g));
+  }
+  std::vector<std::pair<int, RobotId>> q = queued_;
+  std::sort(q.begin(), q.end());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (i == 0 || q[i].first != q[i - 1].first)
+      plan.queues.push_back({table_.label(q[i].first), 0, {}});
+    plan.queues.back().robots.push_back(q[i].second);
+  }
 }
 
 planning::PlannerInfo corridor_planner_info() {

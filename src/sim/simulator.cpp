@@ -69,6 +69,9 @@ class Simulation {
   void mark_idle(Robot& r, double t);
   void clear_idle(Robot& r, double t);
   std::string plan_fields(const planning::Plan& plan, double wall_us);
+  void append_grants(std::string& s, const char* field,
+                     const std::vector<planning::Plan::Grant>& list, std::string& last);
+  std::string last_grants_, last_queues_;
   const std::string& rname(const Robot& r) const { return r.spec->name; }
   const std::string& nname(NodeId n) const { return m_.node(n).name; }
   RobotId other_holder(NodeId n, const Robot& self) const;
@@ -310,6 +313,24 @@ void Simulation::arrive(Robot& r, double t) {
   }
 }
 
+// Grants and queues (planners that hold resources between instances): the full list, written
+// only when it changed since the last plan event, like fragments.
+void Simulation::append_grants(std::string& s, const char* field,
+                               const std::vector<planning::Plan::Grant>& list, std::string& last) {
+  std::string items;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    std::string robots;
+    for (std::size_t j = 0; j < list[i].robots.size(); ++j)
+      append_item(robots, j, detail::json_string(rname(robots_[list[i].robots[j]])));
+    append_item(items, i,
+                fmt::format(R"({{"corridor":{},"direction":{},"robots":[{}]}})",
+                            detail::json_string(list[i].resource), list[i].direction, robots));
+  }
+  if (items == last) return;
+  last = items;
+  s += fmt::format(R"(,"{}":[{}])", field, items);
+}
+
 std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) {
   std::string s;
   if (!plan.critical.empty()) {
@@ -363,6 +384,8 @@ std::string Simulation::plan_fields(const planning::Plan& plan, double wall_us) 
       append_item(s, i, detail::json_string(rname(robots_[plan.prioritised[i]])));
     s += "]";
   }
+  append_grants(s, "grants", plan.grants, last_grants_);
+  append_grants(s, "queues", plan.queues, last_queues_);
   if (cfg_.trace_timing) s += fmt::format(R"(,"wall_us":{})", std::llround(wall_us));
   return s;
 }

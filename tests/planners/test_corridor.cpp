@@ -157,6 +157,12 @@ TEST(CorridorHandWorked, DeadEndIsGrantedToOneRobotAndTheOtherWaitsOffItsWay) {
   EXPECT_TRUE(p.table().exclusive(row));
   EXPECT_EQ(p.table().mouth(row), s.id("h3"));
   EXPECT_EQ(p.safety().holders(row), (std::vector<RobotId>{a}));
+  // For the trace: A holds h1..h2 (it stands in it) and the row; B holds h4..h5.
+  std::map<std::string, std::vector<RobotId>> grants;
+  for (const auto& g : plan.grants) grants[g.resource] = g.robots;
+  EXPECT_EQ(grants.size(), 3u);
+  EXPECT_EQ(grants[p.table().label(row)], (std::vector<RobotId>{a}));
+  EXPECT_EQ(grants[p.table().label(p.table().corridor_of(s.id("h4")))], (std::vector<RobotId>{b}));
 }
 
 // The next instance: A at d2 (coming from d1, which it still holds; driving on to d3), B at h4
@@ -180,6 +186,9 @@ TEST(CorridorHandWorked, NoRobotWaitsOnTheMouthOfARowAnotherHolds) {
   std::vector<RobotId> w;
   p.safety().waits_for(b, w);
   EXPECT_EQ(w, (std::vector<RobotId>{a}));
+  ASSERT_EQ(plan.queues.size(), 1u);  // B was refused the row
+  EXPECT_EQ(plan.queues[0].resource, p.table().label(p.table().corridor_of(s.id("d1"))));
+  EXPECT_EQ(plan.queues[0].robots, (std::vector<RobotId>{b}));
 }
 
 // The same instance with shared dead ends (the default): no grant conflict in d1..d3, only
@@ -268,6 +277,7 @@ TEST(CorridorHandWorked, OppositeDirectionsNeverShareACorridor) {
   EXPECT_EQ(s.names(plan.paths[a]), (Names{"a4", "r1", "r2", "b3", "b1"}));
   EXPECT_TRUE(plan.paths[d].empty());
   const int row = p.table().corridor_of(s.id("r1"));
+  EXPECT_TRUE(plan.queues.empty());  // D's walk ends at b3, before the corridor
   const int east = p.table().step_direction(row, s.id("a4"), s.id("r1"));
   ASSERT_NE(east, 0);
   EXPECT_FALSE(p.safety().compatible(d, row, -east));
@@ -465,7 +475,7 @@ std::vector<ModelRobot> random_state(std::mt19937& rng, const Map& m, const Corr
 }
 
 // Whenever the model calls a state safe, some order of moves lets every robot finish (dead ends
-// one at a time in odd trials, shared in even ones).
+// one at a time in even trials, shared in odd ones).
 TEST(CorridorSafetyModel, NeverCallsAStateSafeThatBruteForceFindsDeadlocked) {
   std::mt19937 rng(20261218);
   int safe_states = 0, unsafe_states = 0, unsafe_but_finishable = 0;

@@ -164,6 +164,8 @@ class CorridorPlanner final : public planning::BasePlanner {
   bool step_aside(const planning::RobotView& r, planning::Plan& plan);
   /// Marks nodes as on robot r's path this instance.
   void take(RobotId r, std::span<const NodeId> nodes);
+  /// Grants held and robots refused one, for the trace.
+  void report(planning::Plan& plan) const;
 
   CorridorOptions opt_;
   CorridorTable table_;
@@ -179,6 +181,7 @@ class CorridorPlanner final : public planning::BasePlanner {
   std::vector<RobotId> taken_;  // per node: the robot whose path (or kept path) has it
   std::vector<NodeId> taken_list_;
   std::vector<std::vector<NodeId>> last_path_, commit_;
+  std::vector<std::pair<int, RobotId>> queued_;  // (corridor, robot) refused this instance
 };
 
 planning::PlannerInfo corridor_planner_info();

@@ -71,6 +71,17 @@ struct Plan {
   std::vector<DeadlockReport> deadlocks;
   std::vector<std::pair<RobotId, NodeId>> deferrals;
   std::vector<RobotId> prioritised;
+  /// Optional, for the trace: resources held between instances (the Corridor Planner's corridor
+  /// grants) and robots waiting for one. `resource` names it ("<first node>..<last node>" for a
+  /// corridor); `direction` is 1 towards its last node, -1 towards its first, 0 where it has none
+  /// (a dead end, entered and left by its mouth).
+  struct Grant {
+    std::string resource;
+    int direction = 0;
+    std::vector<RobotId> robots;
+  };
+  std::vector<Grant> grants;  ///< every grant held after this instance
+  std::vector<Grant> queues;  ///< robots refused the resource at this instance
 };
 
 /// The planner contract. Planners keep state between instances (lifelong planning); reset()
