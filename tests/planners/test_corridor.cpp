@@ -165,19 +165,19 @@ TEST(CorridorHandWorked, DeadEndIsGrantedToOneRobotAndTheOtherWaitsOffItsWay) {
   EXPECT_EQ(grants[p.table().label(p.table().corridor_of(s.id("h4")))], (std::vector<RobotId>{b}));
 }
 
-// The next instance: A at d2 (coming from d1, which it still holds; driving on to d3), B at h4
-// at rest.
-// With dead ends granted one at a time (share_dead_ends=false): B's walk reaches h3, then d1 is in
-// the dead end A holds: no grant. Furthest: h3. From h3 B would wait for A (the grant), and A for
-// B (B would stand on h3, on A's way back out: d3 d2 d1 h3): a cycle, so B may not stop on h3,
-// and there is nothing between h4 and h3: B stays at h4. A keeps the rest of its path.
+// The next instance, with dead ends granted one at a time (share_dead_ends=false): A at rest at
+// d2 (driving on to d3), B at h4 at rest. B's walk: h3 is free now; d1 is free too but in the dead
+// end A holds: no grant (B is queued for it). Furthest: h3. From h3 B would wait for A (the
+// grant), and A for B (B would stand on h3, on A's way back out: d3 d2 d1 h3): a cycle, so B may
+// not stop on h3, and there is nothing between h4 and h3: B stays at h4. A keeps the rest of its
+// path.
 TEST(CorridorHandWorked, NoRobotWaitsOnTheMouthOfARowAnotherHolds) {
   Scene s(kDeadEnd);
   const RobotId a = s.add({"A", "h1", "d3", "", 0.0});
   const RobotId b = s.add({"B", "h5", "d2", "", 1.0});
   CorridorPlanner p = make_planner(false);
   (void)p.plan(s.ctx());
-  s.place(a, "d2", "d1");
+  s.place(a, "d2");
   s.place(b, "h4");
   const Plan plan = p.plan(s.ctx(10.0));
   expect_disjoint(s.ctx(10.0), plan);
@@ -191,11 +191,12 @@ TEST(CorridorHandWorked, NoRobotWaitsOnTheMouthOfARowAnotherHolds) {
   EXPECT_EQ(plan.queues[0].robots, (std::vector<RobotId>{b}));
 }
 
-// The same instance with shared dead ends (the default): no grant conflict in d1..d3, only
-// positions. A is planned first and will stand at d3 (its claim from there: d3 d2 d1 h3). B's
-// walk: h3, then d1, which A still holds: furthest h3. From h3 B's claim h3 d1 d2 d1 h3 passes
-// nobody (A will stand on d3), while A's way out passes h3: A waits for B, B for nobody. So B
-// may go to h3 and then into the row ahead of A: the deeper robot leaves last.
+// With shared dead ends (the default), A at d2 coming from d1 (which it still holds), B at h4:
+// no grant conflict in d1..d3, only positions. A is planned first and will stand at d3 (its claim
+// from there: d3 d2 d1 h3). B's walk: h3, then d1, which A still holds: furthest h3. From h3 B's
+// claim h3 d1 d2 d1 h3 passes nobody (A will stand on d3), while A's way out passes h3: A waits for
+// B, B for nobody. So B may go to h3 and then into the row ahead of A: the deeper robot leaves
+// last.
 TEST(CorridorHandWorked, ASharedDeadEndIsLeftDeepestLast) {
   Scene s(kDeadEnd);
   const RobotId a = s.add({"A", "h1", "d3", "", 0.0});
