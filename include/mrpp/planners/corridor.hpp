@@ -8,9 +8,14 @@
 // holds a grant for it:
 //  - a through corridor may be granted to any number of robots going the same way (a convoy),
 //    never to two robots going opposite ways;
-//  - a dead-end corridor (and a loop hanging off one node) is granted to one robot at a time: its
-//    way in, to its goal, and back out to the mouth.
+//  - a dead end is entered and left by its mouth: by default several robots may be in it and only
+//    their positions order them (the safety check below lets the deepest leave last); with
+//    share_dead_ends=false it is granted to one robot at a time, its way in and back out. A loop
+//    hanging off one node is one robot at a time.
 // Grants are kept between planning instances and released when the robot has left the corridor.
+// Each robot also keeps the rest of the path it was given at the last instance, so it is never
+// left standing on a node it only meant to pass; a robot that stands in a cycle of waiting steps
+// aside to the nearest place from which it can finish (or, failing that, off the others' claims).
 //
 // Safety (Banker's algorithm as in zone-controlled AGV systems): every robot claims its way, the
 // rest of its route to its goal, plus the way back out to the mouth when the goal lies in a dead
@@ -20,7 +25,7 @@
 // "process returns its resources"). Before a robot is granted a corridor or moved to where it
 // will stop, the planner checks that afterwards the robot itself can still finish, which (the
 // state before being safe) keeps the whole state safe. A move that fails the check is not made:
-// the robot stops earlier, at a place off the others' claims, or waits where it is.
+// the robot stops earlier or waits where it is.
 //
 // Paths are assigned as in prioritised planning (paper Section III-C): robots holding grants
 // first, then the longest on its task; each robot gets the longest free prefix of its route that
