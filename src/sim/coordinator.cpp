@@ -392,7 +392,28 @@ std::string Coordinator::trace_fields(const planning::Plan& plan) {
       append_item(s, i, robot(plan.prioritised[i]));
     s += "]";
   }
+  append_grants(s, "grants", plan.grants, last_grants_);
+  append_grants(s, "queues", plan.queues, last_queues_);
   return s;
+}
+
+// Grants and queues (planners that hold resources between instances): the full list, written
+// only when it changed since the last plan event, like fragments.
+void Coordinator::append_grants(std::string& s, const char* field,
+                                const std::vector<planning::Plan::Grant>& list,
+                                std::string& last) const {
+  std::string items;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    std::string robots;
+    for (std::size_t j = 0; j < list[i].robots.size(); ++j)
+      append_item(robots, j, detail::json_string(fleet_.at(list[i].robots[j]).name));
+    append_item(items, i,
+                fmt::format(R"({{"corridor":{},"direction":{},"robots":[{}]}})",
+                            detail::json_string(list[i].resource), list[i].direction, robots));
+  }
+  if (items == last) return;
+  last = items;
+  s += fmt::format(R"(,"{}":[{}])", field, items);
 }
 
 }  // namespace mrpp::sim

@@ -121,6 +121,9 @@ class Coordinator {
   routing::RouteSearch search_;
   std::vector<planning::RobotView> views_;
   std::vector<std::vector<NodeId>> last_traced_;
+  std::string last_grants_, last_queues_;  // as last traced
+  void append_grants(std::string& s, const char* field,
+                     const std::vector<planning::Plan::Grant>& list, std::string& last) const;
   std::vector<RobotId> holder_;  // scratch of check_positions: robot per node
   double last_plan_time_ = -1.0;
   double last_wall_us_ = 0.0;
