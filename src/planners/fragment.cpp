@@ -24,36 +24,38 @@ void FragmentPlanner::plan_core(const planning::PlanningContext& ctx, planning::
     owner_[v] = kNoRobot;
   }
   touched_.clear();
-  routes_.assign(n, {});
+  routes_.resize(n);
+  for (auto& route : routes_) route.clear();
   prefix_.resize(n);
-  fragments_.assign(n, {});
+  driven_.assign(n, 0);
+  fragments_ready_ = false;
 
   // FindRoutes: one global occupancy; each new or active robot routes on its filtered map.
+  // With each route, the prefix metric along it (what GetPriorities' distance_to_node /
+  // time_to_node compute), including what is left of the edge a moving robot is on, from the
+  // route's edge ids.
   const planning::Groups g = get_groups(ctx);
   std::vector<RobotId> routed;
   for (const auto* group : {&g.new_active, &g.active}) {
     for (RobotId a : *group) {
       auto route = route_for_active(ctx.robots[a], &held_by_others(a));
       if (!route) continue;  // passive: empty fragment, tries again next instance
+      const planning::RobotView& r = ctx.robots[a];
+      std::vector<double>& p = prefix_[a];
+      p.assign(route->nodes.size(), 0.0);
+      p[0] = opt_.metric == FragmentMetric::kTime ? r.remaining_time : r.remaining_length;
+      for (std::size_t i = 1; i < route->nodes.size(); ++i) {
+        const map::Edge& e = m.edge(route->edges[i - 1]);
+        p[i] = p[i - 1] + (opt_.metric == FragmentMetric::kTime
+                               ? routing::traversal_time(e, std::max(1e-6, r.speed()))
+                               : e.length);
+      }
       routes_[a] = std::move(route->nodes);
       routed.push_back(a);
     }
   }
-
-  // Prefix metric along each route (what GetPriorities' distance_to_node / time_to_node
-  // compute), including what is left of the edge a moving robot is on.
   for (RobotId a : routed) {
-    const planning::RobotView& r = ctx.robots[a];
     const std::vector<NodeId>& route = routes_[a];
-    std::vector<double>& p = prefix_[a];
-    p.assign(route.size(), 0.0);
-    p[0] = opt_.metric == FragmentMetric::kTime ? r.remaining_time : r.remaining_length;
-    for (std::size_t i = 1; i < route.size(); ++i) {
-      const map::Edge& e = m.edge(*m.find_edge(route[i - 1], route[i]));
-      p[i] = p[i - 1] + (opt_.metric == FragmentMetric::kTime
-                             ? routing::traversal_time(e, std::max(1e-6, r.speed()))
-                             : e.length);
-    }
     for (std::uint32_t i = 0; i < route.size(); ++i) {
       auto& u = users_[route[i]];
       if (u.empty()) touched_.push_back(route[i]);
@@ -104,13 +106,10 @@ void FragmentPlanner::plan_core(const planning::PlanningContext& ctx, planning::
   claimed_.clear();
   for (auto [key, a] : order) {
     const std::vector<NodeId>& route = routes_[a];
-    std::vector<std::vector<NodeId>>& collective = fragments_[a];
     std::vector<NodeId> partial;
     bool won = false;
     int won_corridor = -1;  // corridor of the last critical point won
-    std::size_t i = 0;
-    for (; i < route.size(); ++i) {
-      const NodeId v = route[i];
+    for (const NodeId v : route) {
       if (owner_[v] == kNoRobot) {  // not critical: nobody else needs it
         partial.push_back(v);
         continue;
@@ -127,10 +126,32 @@ void FragmentPlanner::plan_core(const planning::PlanningContext& ctx, planning::
       }
       break;
     }
-    if (!partial.empty()) collective.push_back(std::move(partial));
-    // The rest of the route, split where ownership breaks (for the trace and tests only).
+    driven_[a] = static_cast<std::uint32_t>(partial.size());
+    if (partial.empty()) {  // the first fragment is then the first piece of the rest
+      for (const NodeId v : route) {
+        if (owner_[v] != kNoRobot && owner_[v] != a && !partial.empty()) break;
+        partial.push_back(v);
+      }
+    }
+    // Only the first fragment is driven, and only if it starts where the robot is.
+    if (partial.size() >= 2) plan.paths[a] = std::move(partial);
+  }
+}
+
+const std::vector<std::vector<std::vector<NodeId>>>& FragmentPlanner::last_fragments() const {
+  if (fragments_ready_) return fragments_;
+  // The fragments after the first are never driven: they are split here, on request only (tests
+  // and the viewer's questions), from the last instance's routes and owners.
+  fragments_ready_ = true;
+  fragments_.assign(routes_.size(), {});
+  for (RobotId a = 0; a < routes_.size(); ++a) {
+    const std::vector<NodeId>& route = routes_[a];
+    std::vector<std::vector<NodeId>>& collective = fragments_[a];
+    const std::size_t first = driven_.size() > a ? driven_[a] : 0;
+    if (first > 0) collective.emplace_back(route.begin(), route.begin() + first);
+    // The rest of the route, split where ownership breaks.
     std::vector<NodeId> rest;
-    for (; i < route.size(); ++i) {
+    for (std::size_t i = first; i < route.size(); ++i) {
       const NodeId v = route[i];
       if (owner_[v] != kNoRobot && owner_[v] != a && !rest.empty()) {
         collective.push_back(std::move(rest));
@@ -139,9 +160,8 @@ void FragmentPlanner::plan_core(const planning::PlanningContext& ctx, planning::
       rest.push_back(v);
     }
     if (!rest.empty()) collective.push_back(std::move(rest));
-    // Only the first fragment is driven, and only if it starts where the robot is.
-    if (!collective.empty() && collective.front().size() >= 2) plan.paths[a] = collective.front();
   }
+  return fragments_;
 }
 
 namespace {

@@ -13,7 +13,7 @@ RouteSearch::Continuation RouteSearch::continuation(NodeId prev, NodeId cur,
   for (const map::Arc& arc : map_->arcs(cur)) {
     if (arc.to == prev) continue;
     if (options.permissions && !options.permissions->allows(arc.edge)) continue;
-    if (options.blocked && options.blocked->contains(arc.to)) continue;
+    if (blocked(arc.to, options)) continue;
     if (++c.count > 1) break;
     c.arc = &arc;
   }
@@ -25,7 +25,8 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
   const map::Map& m = *map_;
   expanded_ = skipped_ = 0;
   if (start >= m.node_count() || goal >= m.node_count()) return std::nullopt;
-  if (options.blocked && goal != start && options.blocked->contains(goal)) return std::nullopt;
+  if (options.touched) options.touched->assign((m.node_count() + 63) / 64, 0);
+  if (goal != start && blocked(goal, options)) return std::nullopt;
   if (++generation_ == 0) {
     for (Label& l : labels_) l.seen = l.closed = 0;
     generation_ = 1;
@@ -73,7 +74,7 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       // Straight back along the way u was reached by is never shorter.
       if (arc.to == came_from) continue;
       if (options.permissions && !options.permissions->allows(arc.edge)) continue;
-      if (options.blocked && options.blocked->contains(arc.to)) continue;
+      if (blocked(arc.to, options)) continue;
       // Walk on while the way has a single continuation (a row, a stretch of headland): a
       // shortest route must take it, so only the node where the way branches, ends or meets
       // the goal gets a label. Dead ends without the goal are dropped; so are walks that meet
@@ -126,10 +127,12 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
   }
   r.nodes.push_back(start);
   std::reverse(r.nodes.begin(), r.nodes.end());
+  r.edges.reserve(r.nodes.size() - 1);
   for (std::size_t i = 1; i < r.nodes.size(); ++i) {
-    const map::Edge& ed = m.edge(*m.find_edge(r.nodes[i - 1], r.nodes[i]));
-    r.length += ed.length;
-    r.time += traversal_time(ed, options.speed);
+    const map::Arc& arc = *arc_between(m, r.nodes[i - 1], r.nodes[i]);
+    r.edges.push_back(arc.edge);
+    r.length += arc.length;
+    r.time += arc.length / std::min(options.speed, arc.max_speed);
   }
   return r;
 }
@@ -138,7 +141,7 @@ double route_prefix_distance(const map::Map& m, std::span<const NodeId> route, N
   double d = 0.0;
   for (std::size_t i = 0; i < route.size(); ++i) {
     if (route[i] == v) return d;
-    if (i + 1 < route.size()) d += m.edge(*m.find_edge(route[i], route[i + 1])).length;
+    if (i + 1 < route.size()) d += arc_between(m, route[i], route[i + 1])->length;
   }
   return std::numeric_limits<double>::infinity();
 }
@@ -147,8 +150,10 @@ double route_prefix_time(const map::Map& m, std::span<const NodeId> route, NodeI
   double t = 0.0;
   for (std::size_t i = 0; i < route.size(); ++i) {
     if (route[i] == v) return t;
-    if (i + 1 < route.size())
-      t += traversal_time(m.edge(*m.find_edge(route[i], route[i + 1])), speed);
+    if (i + 1 < route.size()) {
+      const map::Arc& arc = *arc_between(m, route[i], route[i + 1]);
+      t += arc.length / std::min(speed, arc.max_speed);
+    }
   }
   return std::numeric_limits<double>::infinity();
 }
@@ -162,7 +167,7 @@ double distance_lower_bound(const map::Map& m, NodeId a, NodeId b) {
 double route_length(const map::Map& m, std::span<const NodeId> route) {
   double d = 0.0;
   for (std::size_t i = 1; i < route.size(); ++i)
-    d += m.edge(*m.find_edge(route[i - 1], route[i])).length;
+    d += arc_between(m, route[i - 1], route[i])->length;
   return d;
 }
 

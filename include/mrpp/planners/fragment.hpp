@@ -48,7 +48,8 @@ class FragmentPlanner final : public planning::BasePlanner {
   std::string_view name() const override { return name_; }
 
   /// All fragments of each robot's route at the last instance (the first is what it drives).
-  const std::vector<std::vector<std::vector<NodeId>>>& last_fragments() const { return fragments_; }
+  /// Split on request: plan() builds only the first. Valid until the next plan().
+  const std::vector<std::vector<std::vector<NodeId>>>& last_fragments() const;
   /// Owner of each critical point at the last instance.
   RobotId last_owner(NodeId v) const { return v < owner_.size() ? owner_[v] : kNoRobot; }
 
@@ -72,7 +73,9 @@ class FragmentPlanner final : public planning::BasePlanner {
   routing::NodeSet claimed_;
   std::vector<int> corridor_of_;  // per node: index of its corridor, -1 at branching nodes
   const map::Map* corridors_for_ = nullptr;
-  std::vector<std::vector<std::vector<NodeId>>> fragments_;
+  std::vector<std::uint32_t> driven_;  // per robot: length of its first fragment
+  mutable bool fragments_ready_ = false;
+  mutable std::vector<std::vector<std::vector<NodeId>>> fragments_;
 };
 
 planning::PlannerInfo fragment_space_only_planner_info();

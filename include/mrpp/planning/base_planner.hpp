@@ -13,6 +13,7 @@
 //    |optimal_route|, refreshed as the robot moves); ties everywhere are broken by name.
 //  - distance_to_node / time_to_node add what is left of the edge a moving robot is on.
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -34,7 +35,10 @@ struct Groups {
 
 class BasePlanner : public Planner {
  public:
-  explicit BasePlanner(DeferralParams deferral = {}) : deferral_(deferral) {}
+  explicit BasePlanner(DeferralParams deferral = {});
+  ~BasePlanner() override;
+  BasePlanner(const BasePlanner&) = delete;
+  BasePlanner& operator=(const BasePlanner&) = delete;
 
   /// Shared frame of every instance: records who holds what, runs spatial deferral (deferred
   /// robots are routed to their side nodes first and hidden from plan_core as goal-less), then
@@ -42,15 +46,16 @@ class BasePlanner : public Planner {
   Plan plan(const PlanningContext& ctx) final;
   /// Filtered routes reused from an earlier instance instead of searched (for tests and
   /// benchmarks).
-  std::size_t reused_filtered_routes() const { return reused_filtered_; }
+  std::size_t reused_filtered_routes() const;
+  /// Filtered searches answered by repeating an earlier search's answer because none of the
+  /// nodes it read changed (for tests and benchmarks).
+  std::size_t repeated_searches() const;
+  /// Incremental replanning (on by default): a filtered search is not run again while none of
+  /// the nodes the robot's last search read has changed. Off: every such search runs (the test
+  /// hook that checks incremental plans against full ones).
+  void set_incremental(bool on);
 
-  void reset() override {
-    deferral_.reset();
-    optimal_.clear();
-    filtered_.clear();
-    freed_log_.clear();
-    sealed_list_.clear();
-  }
+  void reset() override;
 
  protected:
   /// The planner's own algorithm. `ctx` is the effective view (deferred robots have no goal);
@@ -67,13 +72,17 @@ class BasePlanner : public Planner {
 
   /// Algorithm 2: the robot's route from `at` to `goal` over its permissible sub-graph, avoiding
   /// `blocked` (null: the empty map). nullopt when routing is not allowed or there is no route.
-  /// Searches are skipped where the answer is known, never changing its length:
+  /// The route carries its edge ids. Searches are skipped where the answer is known, never
+  /// changing its length:
   ///  - a robot's empty-map shortest route is cached per task: when none of its remaining nodes
   ///    is blocked it is also the shortest on the filtered map;
   ///  - on the plain filtered map (held_by_others without extra nodes) the robot's last filtered
   ///    route is reused while it stays on it, none of its nodes got blocked, and no node freed
   ///    since could shorten it (by the lower bound through that node);
-  ///  - a goal in no free piece next to the robot has no route.
+  ///  - a goal in no free piece next to the robot has no route;
+  ///  - on the plain filtered map, a search from where the robot's last search started, to the
+  ///    same goal, repeats that search's answer while none of the nodes it read changed (exact:
+  ///    the same answer the search would give).
   std::optional<routing::Route> route_for_active(const RobotView& r,
                                                  const routing::NodeSet* blocked);
 
@@ -86,7 +95,7 @@ class BasePlanner : public Planner {
   const routing::NodeSet& held_by_others(RobotId self, std::span<const NodeId> extra = {});
 
   /// Robot holding node n (kNoRobot if free). With colliding planners, any one of them.
-  RobotId holder(NodeId n) const { return holder_[n]; }
+  RobotId holder(NodeId n) const;
 
   /// Algorithm 4: `robots` ordered highest priority first. `routes` (indexed by RobotId, may hold
   /// empty routes) and `target` are needed for kDistanceToNode and kTimeToNode.
@@ -97,73 +106,14 @@ class BasePlanner : public Planner {
   /// Empty-map distance (m) from the robot's `at` to its goal, cached per instance.
   double distance_to_goal(const RobotView& r);
 
-  const PlanningContext& ctx() const { return *ctx_; }
-  const map::Map& map() const { return *ctx_->map; }
-  routing::RouteSearch& search() { return *search_; }
+  const PlanningContext& ctx() const;
+  const map::Map& map() const { return *ctx().map; }
+  routing::RouteSearch& search();
 
  private:
-  const PlanningContext* ctx_ = nullptr;
-  const map::Map* sized_for_ = nullptr;
-  std::optional<routing::RouteSearch> search_;
-  std::vector<RobotId> holder_;
-  std::vector<NodeId> held_list_;
-  routing::NodeSet held_;
-  struct OptimalRoute {
-    NodeId goal = kNoNode;
-    std::vector<NodeId> nodes;
-  };
-  /// The cached empty-map shortest route of robot r from `at`, as an index into its nodes
-  /// (npos: no route). Recomputed when the goal changed or the robot left the route.
-  std::size_t optimal_route_from(const RobotView& r);
-  std::vector<OptimalRoute> optimal_;
-  std::vector<double> goal_distance_;  // NaN until computed this instance
-
-  /// The filtered route found for a robot and the instance whose filtered map it is shortest on.
-  struct FilteredRoute {
-    bool valid = false;
-    NodeId goal = kNoNode;
-    std::uint64_t instance = 0;
-    NodeId own_at = kNoNode, own_leaving = kNoNode;  // the robot's nodes then (never blocked)
-    std::vector<NodeId> nodes;
-    std::vector<double> length_to;  // metres from nodes[0] to nodes[i]
-  };
-  /// The cached filtered route from r.at if it is still a shortest one on `blocked` (the plain
-  /// filtered map of this instance); false otherwise.
-  bool reuse_filtered(const RobotView& r, const routing::NodeSet& blocked, routing::Route& out);
-  void remember_filtered(const RobotView& r, const routing::Route& route);
-  /// Records which nodes left the held-or-reserved set since the last instance.
-  void log_freed_nodes();
-  std::vector<FilteredRoute> filtered_;
-  std::size_t reused_filtered_ = 0;
-  std::uint64_t instance_ = 0;
-  bool instance_logged_ = false;     // log_freed_nodes ran for this instance (via plan())
-  bool held_has_extra_ = false;      // held_ holds extra nodes beyond held and reserved
-  std::vector<NodeId> sealed_list_;  // held-or-reserved nodes of the last logged instance
-  struct Freed {
-    std::uint64_t instance;
-    NodeId node;
-  };
-  std::vector<Freed> freed_log_;  // oldest first, trimmed to kFreedWindow instances
-  static constexpr std::uint64_t kFreedWindow = 32;
-
-  /// False when r's goal lies in no piece of free space next to r, so that no filtered map built
-  /// by held_by_others (each removes at least every node held by others or reserved) joins them
-  /// and a search would only exhaust what r can reach. True means: search.
-  bool may_reach(const RobotView& r);
-  /// Labels the weakly connected pieces of the map without the held and reserved nodes (-1 on
-  /// those), once per instance and only when a filtered search is first needed.
-  void label_free_pieces();
-  bool pieces_ready_ = false;
-  std::vector<std::int32_t> piece_;
-  std::vector<NodeId> piece_queue_;
-  /// Every node held by a robot or reserved by deferral this instance (built once, on first use).
-  const routing::NodeSet& sealed();
-  bool sealed_ready_ = false;
-  routing::NodeSet sealed_;
-  std::vector<std::size_t> name_rank_;
-  DeferralResolver deferral_;
-  std::vector<RobotView> effective_;
-  std::vector<NodeId> deferral_reserved_;
+  // Every cache carried between instances lives in src/planning/base_planner_state.hpp.
+  struct State;
+  std::unique_ptr<State> s_;
 };
 
 }  // namespace mrpp::planning

@@ -8,6 +8,7 @@
 // nodes where ways branch, end or reach the goal. Costs stay exact; on farm maps this cuts the
 // queue work several-fold (docs/planners.md, "Route search").
 
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <span>
@@ -31,10 +32,15 @@ struct SearchOptions {
   double speed = 1.0;                            ///< robot speed (m/s), used for kTime and `time`
   const EdgePermissions* permissions = nullptr;  ///< null: every edge allowed
   const NodeSet* blocked = nullptr;              ///< nodes the route may not enter (start exempt)
+  /// If set (with `blocked`): one bit per node, set for every node whose blocked status the search
+  /// read. The search reads nothing else that can change, so while none of these nodes changes
+  /// status, the same search gives the same answer (sized and cleared by the search).
+  std::vector<std::uint64_t>* touched = nullptr;
 };
 
 struct Route {
   std::vector<NodeId> nodes;  ///< start first, goal last
+  std::vector<EdgeId> edges;  ///< edges[i] joins nodes[i] to nodes[i + 1] (as arc_between)
   double length = 0.0;        ///< metres
   double time = 0.0;          ///< seconds at SearchOptions::speed
 };
@@ -71,6 +77,11 @@ class RouteSearch {
     const map::Arc* arc = nullptr;
   };
   Continuation continuation(NodeId prev, NodeId cur, const SearchOptions& options) const;
+  static bool blocked(NodeId n, const SearchOptions& options) {
+    if (!options.blocked) return false;
+    if (options.touched) (*options.touched)[n >> 6] |= std::uint64_t{1} << (n & 63);
+    return options.blocked->contains(n);
+  }
   std::vector<NodeId> segment_;
   std::size_t skipped_ = 0;
   std::vector<Label> labels_;
@@ -82,6 +93,15 @@ class RouteSearch {
   std::vector<QueueItem> heap_;
   std::size_t expanded_ = 0;
 };
+
+/// The first arc from a to b (the edge Map::find_edge gives, read from the packed arcs rather than
+/// the wide Edge records); null when there is none.
+inline const map::Arc* arc_between(const map::Map& m, NodeId a, NodeId b) {
+  for (const map::Arc& arc : m.arcs(a)) {
+    if (arc.to == b) return &arc;
+  }
+  return nullptr;
+}
 
 /// Length (m) of `route` from its first node up to the first occurrence of `v`; infinity when
 /// `v` is not on the route (the paper's RoutePrefixDistance).
