@@ -10,11 +10,12 @@
 //  - cold: a mid-run state (bench/mid_run_state.hpp), the planner reset() before every instance:
 //    every robot's route is searched. CPU time per instance (Google Benchmark's CPU column).
 //  - in_run: every planning instance of one simulation (seed 1) of `sim_s` simulated seconds.
-//    Counters plan_us_p50 / plan_us_p95: the median and 95th percentile instance, in
-//    microseconds as the simulator times them (wall clock of the planner call; on an idle machine
-//    the same as its CPU time). sim_s_per_cpu_s: simulated seconds per CPU second of the whole run
-//    (planning and simulation). The 1,000-robot run is 20 simulated seconds (an hour costs CPU
-//    hours before incremental replanning); scripts/scale.sh runs longer ones through the CLI.
+//    Counters cpu_us_p50 / cpu_us_p95: the median and 95th percentile instance, CPU microseconds
+//    of the planner call (BasePlanner::record_cpu_times); wall_us_p50 / wall_us_p95: the same as
+//    the simulator times them (wall clock: on a busy machine far above CPU). sim_s_per_cpu_s:
+//    simulated seconds per CPU second of the whole run (planning and simulation). The 1,000-robot
+//    run is 20 simulated seconds (an hour costs CPU hours before incremental replanning);
+//    scripts/scale.sh runs longer ones through the CLI.
 //
 //   build/bench_scale --benchmark_filter=cold --benchmark_repetitions=3
 //       --benchmark_report_aggregates_only=true
@@ -25,10 +26,13 @@
 #include <ctime>
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "mid_run_state.hpp"
 #include "mrpp/io/tmap2.hpp"
 #include "mrpp/map/default_map.hpp"
+#include "mrpp/metrics/metrics.hpp"
+#include "mrpp/planning/base_planner.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/fleet.hpp"
 #include "mrpp/sim/simulator.hpp"
@@ -64,17 +68,23 @@ void in_run(benchmark::State& state, const mrpp::map::Map& m, int robots, double
   cfg.seed = 1;
   mrpp::sim::SimulationResult last;
   double cpu_s = 0.0;
+  std::vector<double> cpu_us;
   for (auto _ : state) {
+    cpu_us.clear();
+    mrpp::planning::BasePlanner::record_cpu_times(&cpu_us);
     const std::clock_t c0 = std::clock();
     last = mrpp::sim::run_simulation(cfg);
     cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    mrpp::planning::BasePlanner::record_cpu_times(nullptr);
     benchmark::DoNotOptimize(last);
   }
   state.counters["nodes"] = static_cast<double>(m.node_count());
   state.counters["robots"] = robots;
   state.counters["plan_calls"] = last.metrics.plan_calls;
-  state.counters["plan_us_p50"] = last.metrics.plan_us_p50;
-  state.counters["plan_us_p95"] = last.metrics.plan_us_p95;
+  state.counters["cpu_us_p50"] = mrpp::metrics::percentile(cpu_us, 50);
+  state.counters["cpu_us_p95"] = mrpp::metrics::percentile(cpu_us, 95);
+  state.counters["wall_us_p50"] = last.metrics.plan_us_p50;
+  state.counters["wall_us_p95"] = last.metrics.plan_us_p95;
   state.counters["sim_s_per_cpu_s"] = sim_s / cpu_s;
   state.counters["collisions"] = last.metrics.collisions();
 }

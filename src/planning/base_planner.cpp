@@ -1,5 +1,7 @@
 #include "mrpp/planning/base_planner.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -47,7 +49,29 @@ void BasePlanner::reset() {
   s_->clear_caches();
 }
 
+namespace {
+thread_local std::vector<double>* cpu_times = nullptr;
+double thread_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
+}
+}  // namespace
+
+void BasePlanner::record_cpu_times(std::vector<double>* out) {
+  cpu_times = out;
+}
+
 Plan BasePlanner::plan(const PlanningContext& ctx) {
+  if (cpu_times) {
+    std::vector<double>* out = cpu_times;
+    const double t0 = thread_cpu_us();
+    cpu_times = nullptr;
+    Plan p = plan(ctx);
+    cpu_times = out;
+    out->push_back(thread_cpu_us() - t0);
+    return p;
+  }
   State& s = *s_;
   begin_instance(ctx);
   Plan plan;

@@ -57,6 +57,10 @@ class BasePlanner : public Planner {
 
   void reset() override;
 
+  /// Benchmark hook: while set, every plan() on this thread appends the CPU time it took
+  /// (microseconds, this thread's clock) to `out`; null stops it.
+  static void record_cpu_times(std::vector<double>* out);
+
  protected:
   /// The planner's own algorithm. `ctx` is the effective view (deferred robots have no goal);
   /// `plan.paths` is sized already and holds the deferred robots' paths: fill the others.
