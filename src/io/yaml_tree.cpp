@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <unordered_map>
@@ -105,16 +106,21 @@ class FastParser {
   }
 
  private:
-  struct Line {
-    int indent;
+  struct Line {  // 24 bytes: a line table the size of the file's line count is a large part of
+                 // the reader's peak memory
     std::string_view content;  // without indentation and trailing spaces; never empty
-    int number;                // 1-based
+    int indent;
+    int number;  // 1-based
   };
 
   // One logical line per non-blank, non-comment line. Tabs, directives and multi-document
   // streams are left to yaml-cpp.
   void split_lines(std::string_view text) {
     if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+    // Sized once for map-like text (lines of 8 bytes or more): growing by doubling holds up to
+    // three times the table during a move. Capped so that blank lines reserve nothing extra.
+    const auto newlines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+    lines_.reserve(std::min(newlines + 1, text.size() / 8 + 1));
     bool ended = false;
     int number = 0;
     std::size_t start = 0;
@@ -148,7 +154,7 @@ class FastParser {
         throw Unsupported{};
       }
       if (ended) throw Unsupported{};
-      lines_.push_back(Line{static_cast<int>(first), content, number});
+      lines_.push_back(Line{content, static_cast<int>(first), number});
     }
   }
 
