@@ -294,6 +294,17 @@ void BasePlanner::State::log_changes() {
   }
 }
 
+bool BasePlanner::State::passable(NodeId f, const routing::NodeSet& blocked) const {
+  // A route passes through f only from one unblocked neighbour to another (a shortest route is
+  // simple): a freed node that is blocked again, or whose row is held on one side, is no way.
+  if (blocked.contains(f)) return false;
+  int open = 0;
+  for (NodeId nb : map().neighbours(f)) {
+    if (!blocked.contains(nb) && ++open == 2) return true;
+  }
+  return false;
+}
+
 bool BasePlanner::State::reuse_filtered(const RobotView& r, const routing::NodeSet& blocked,
                                         routing::Route& out) {
   if (filtered.size() != ctx->robots.size()) filtered.assign(ctx->robots.size(), {});
@@ -317,6 +328,7 @@ bool BasePlanner::State::reuse_filtered(const RobotView& r, const routing::NodeS
   const map::Map& m = map();
   for (const Change& f : freed_log) {
     if (f.instance <= c.instance || f.node == c.own_at || f.node == c.own_leaving) continue;
+    if (f.node != r.goal && !passable(f.node, blocked)) continue;
     if (routing::distance_lower_bound(m, r.at, f.node) +
             routing::distance_lower_bound(m, f.node, r.goal) <
         rest - 1e-9)

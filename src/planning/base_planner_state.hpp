@@ -67,6 +67,8 @@ struct BasePlanner::State {
   /// filtered map of this instance); false otherwise.
   bool reuse_filtered(const RobotView& r, const routing::NodeSet& blocked, routing::Route& out);
   void remember_filtered(const RobotView& r, const routing::Route& route);
+  /// False when no route other than one ending at f can pass through node f on `blocked`.
+  bool passable(NodeId f, const routing::NodeSet& blocked) const;
   std::vector<FilteredRoute> filtered;
   std::size_t reused_filtered = 0;
 

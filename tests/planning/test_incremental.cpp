@@ -134,7 +134,7 @@ TEST(IncrementalReplanning, SamePlansAsSearchingEveryTimeForEveryPlanner) {
     EXPECT_EQ(instances, farms.size() * 3 * 250u);
     // The fragment planners search the plain filtered map, where searches are repeated.
     if (info.name.rfind("fragment", 0) == 0) {
-      EXPECT_GT(repeated, 20u) << info.name;
+      EXPECT_GT(repeated, 5u) << info.name;
     }
   }
 }
