@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "map/geometry.hpp"
+#include "map/structure.hpp"
 #include "mrpp/core/error.hpp"
 #include "mrpp/core/text.hpp"
 #include "mrpp/map/limits.hpp"
@@ -76,7 +77,19 @@ void build_csr(std::size_t keys, std::size_t items, KeyOf key_of, std::vector<st
 
 }  // namespace
 
+// Everything a built map answers without search, in dependency order: the structure functions
+// read the adjacency through the public accessors.
 void Map::derive() {
+  derive_adjacency();
+  articulation_ = detail::find_articulation_points(*this);
+  for (NodeId i = 0; i < nodes_.size(); ++i) {
+    if (articulation_[i]) articulation_list_.push_back(i);
+  }
+  corridors_ = detail::find_corridors(*this);
+  derive_crossings();
+}
+
+void Map::derive_adjacency() {
   const std::size_t n = nodes_.size();
   by_name_.reserve(n);
   for (NodeId i = 0; i < n; ++i) by_name_.emplace(nodes_[i].name, i);
@@ -121,146 +134,38 @@ void Map::derive() {
     nb_ids_.insert(nb_ids_.end(), v.begin(), v.end());
     nb_begin_[i + 1] = static_cast<std::uint32_t>(nb_ids_.size());
   }
+}
 
-  // Articulation points of the undirected graph: iterative Tarjan (maps may be large).
-  articulation_.assign(n, 0);
-  {
-    std::vector<int> disc(n, -1), low(n, 0);
-    std::vector<NodeId> parent(n, kNoNode);
-    std::vector<std::uint32_t> next_child(n, 0);
-    int timer = 0;
-    for (NodeId root = 0; root < n; ++root) {
-      if (disc[root] != -1) continue;
-      int root_children = 0;
-      std::vector<NodeId> stack{root};
-      disc[root] = low[root] = timer++;
-      while (!stack.empty()) {
-        NodeId u = stack.back();
-        auto nbs = neighbours(u);
-        if (next_child[u] < nbs.size()) {
-          NodeId v = nbs[next_child[u]++];
-          if (disc[v] == -1) {
-            parent[v] = u;
-            disc[v] = low[v] = timer++;
-            if (u == root) ++root_children;
-            stack.push_back(v);
-          } else if (v != parent[u]) {
-            low[u] = std::min(low[u], disc[v]);
-          }
-        } else {
-          stack.pop_back();
-          NodeId p = parent[u];
-          if (p != kNoNode) {
-            low[p] = std::min(low[p], low[u]);
-            if (p != root && low[u] >= disc[p]) articulation_[p] = 1;
-          }
-        }
-      }
-      if (root_children > 1) articulation_[root] = 1;
-    }
-    for (NodeId i = 0; i < n; ++i) {
-      if (articulation_[i]) articulation_list_.push_back(i);
-    }
-  }
-
-  // Corridors: chains of nodes of undirected degree <= 2, bounded by branching nodes.
-  {
-    auto hop_length = [&](NodeId a, NodeId b) {
-      if (auto e = find_edge(a, b)) return edges_[*e].length;
-      if (auto e = find_edge(b, a)) return edges_[*e].length;
-      return distance(a, b);
-    };
-    auto in_chain = [&](NodeId v) { return degree_[v] <= 2 && degree_[v] > 0; };
-    std::vector<char> seen(n, 0);
-    for (NodeId s = 0; s < n; ++s) {
-      if (!in_chain(s) || seen[s]) continue;
-      // Walk to one end of the chain containing s.
-      NodeId prev = kNoNode, cur = s;
-      while (true) {
-        NodeId step = kNoNode;
-        for (NodeId w : neighbours(cur)) {
-          if (w != prev && in_chain(w)) step = w;
-        }
-        if (step == kNoNode || step == s) break;
-        prev = cur;
-        cur = step;
-      }
-      // Walk back from that end, collecting the chain in order.
-      Corridor c;
-      NodeId start = cur;
-      prev = kNoNode;
-      bool cycle = false;
-      while (true) {
-        seen[cur] = 1;
-        c.nodes.push_back(cur);
-        NodeId step = kNoNode;
-        for (NodeId w : neighbours(cur)) {
-          if (w != prev && in_chain(w) && !seen[w]) step = w;
-          if (w != prev && w == start && c.nodes.size() > 2) cycle = true;
-        }
-        if (step == kNoNode) break;
-        prev = cur;
-        cur = step;
-      }
-      auto outer = [&](NodeId end, NodeId inner) {
-        for (NodeId w : neighbours(end)) {
-          if (w != inner && !in_chain(w)) return w;
-        }
-        return end;  // dead end: the chain's own last node bounds it
-      };
-      const NodeId first = c.nodes.front(), last = c.nodes.back();
-      if (cycle) {
-        c.end_a = c.end_b = first;
-      } else {
-        c.end_a = outer(first, c.nodes.size() > 1 ? c.nodes[1] : kNoNode);
-        c.end_b = outer(last, c.nodes.size() > 1 ? c.nodes[c.nodes.size() - 2] : kNoNode);
-        if (c.nodes.size() == 1) {
-          // A single chain node: its (up to two) outer neighbours bound it.
-          auto nbs = neighbours(first);
-          c.end_a = nbs.size() > 0 && !in_chain(nbs[0]) ? nbs[0] : first;
-          c.end_b = nbs.size() > 1 && !in_chain(nbs[1]) ? nbs[1] : first;
-        }
-      }
-      if (c.end_a != first) c.length += hop_length(c.end_a, first);
-      for (std::size_t i = 1; i < c.nodes.size(); ++i)
-        c.length += hop_length(c.nodes[i - 1], c.nodes[i]);
-      if (c.end_b != last) c.length += hop_length(last, c.end_b);
-      if (cycle) c.length += hop_length(last, first);
-      corridors_.push_back(std::move(c));
-    }
-  }
-
+void Map::derive_crossings() {
   // Crossing-edge pairs, via a uniform grid over segment bounding boxes.
-  {
-    std::vector<EdgeId> reps;  // one edge per undirected segment
-    for (EdgeId e = 0; e < edges_.size(); ++e) {
-      if (edges_[e].reverse == kNoEdge || edges_[e].reverse > e) reps.push_back(e);
-    }
-    auto pairs = detail::find_crossing_segments(*this, reps);
-    // Expand each segment pair to all directed edges of both segments.
-    std::vector<std::pair<EdgeId, EdgeId>> all;
-    for (auto [a, b] : pairs) {
-      EdgeId as[2] = {a, edges_[a].reverse}, bs[2] = {b, edges_[b].reverse};
-      for (EdgeId x : as) {
-        for (EdgeId y : bs) {
-          if (x != kNoEdge && y != kNoEdge) all.emplace_back(std::min(x, y), std::max(x, y));
-        }
+  std::vector<EdgeId> reps;  // one edge per undirected segment
+  for (EdgeId e = 0; e < edges_.size(); ++e) {
+    if (edges_[e].reverse == kNoEdge || edges_[e].reverse > e) reps.push_back(e);
+  }
+  auto pairs = detail::find_crossing_segments(*this, reps);
+  // Expand each segment pair to all directed edges of both segments.
+  std::vector<std::pair<EdgeId, EdgeId>> all;
+  for (auto [a, b] : pairs) {
+    EdgeId as[2] = {a, edges_[a].reverse}, bs[2] = {b, edges_[b].reverse};
+    for (EdgeId x : as) {
+      for (EdgeId y : bs) {
+        if (x != kNoEdge && y != kNoEdge) all.emplace_back(std::min(x, y), std::max(x, y));
       }
     }
-    std::sort(all.begin(), all.end());
-    all.erase(std::unique(all.begin(), all.end()), all.end());
-    crossing_pairs_ = all;
-    std::vector<std::pair<EdgeId, EdgeId>> sym;
-    for (auto [a, b] : all) {
-      sym.emplace_back(a, b);
-      sym.emplace_back(b, a);
-    }
-    std::sort(sym.begin(), sym.end());
-    build_csr(
-        edges_.size(), sym.size(), [&](std::size_t i) { return sym[i].first; }, cross_begin_,
-        cross_ids_);
-    for (auto& id : cross_ids_) id = sym[id].second;
   }
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  crossing_pairs_ = all;
+  std::vector<std::pair<EdgeId, EdgeId>> sym;
+  for (auto [a, b] : all) {
+    sym.emplace_back(a, b);
+    sym.emplace_back(b, a);
+  }
+  std::sort(sym.begin(), sym.end());
+  build_csr(
+      edges_.size(), sym.size(), [&](std::size_t i) { return sym[i].first; }, cross_begin_,
+      cross_ids_);
+  for (auto& id : cross_ids_) id = sym[id].second;
 }
 
 MapBuilder::MapBuilder(std::string source) : source_(std::move(source)) {}

@@ -122,6 +122,8 @@ class Map {
   friend class MapBuilder;
   Map() = default;
   void derive();
+  void derive_adjacency();  ///< names, CSR adjacency, reverse edges, totals, degrees
+  void derive_crossings();  ///< crossing_pairs_ and the per-edge crossing index
 
   std::string name_;
   std::vector<Node> nodes_;
