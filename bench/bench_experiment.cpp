@@ -1,18 +1,19 @@
 // The paper's whole grid as one benchmark: 7 planners x fleets 5-10 x 1 seed x one simulated hour
 // on the embedded default map, run on 2 worker threads (`mrpp experiment --jobs 2`).
-// Target (issue 5): under 10 s of wall time.
+// Target: under 10 s of wall time.
 #include <benchmark/benchmark.h>
 
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/map/default_map.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 
 namespace {
 
 void BM_PaperGridJobs2(benchmark::State& state) {
   mrpp::experiment::ExperimentSpec spec;
-  spec.map = {&mrpp::map::default_map(), [](auto*) {}};
-  for (const auto& p : mrpp::planning::planner_registry()) spec.planners.push_back(p.name);
+  spec.map = mrpp::map::default_map();
+  for (const auto& p : mrpp::planners::planner_registry()) spec.planners.push_back(p.name);
   spec.robots = {5, 6, 7, 8, 9, 10};
   spec.seeds = {1};
   spec.duration_s = 3600.0;

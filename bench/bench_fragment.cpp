@@ -28,6 +28,7 @@
 #include "mid_run_state.hpp"
 #include "mrpp/map/default_map.hpp"
 #include "mrpp/planners/fragment.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/node_set.hpp"
 #include "mrpp/routing/route_search.hpp"
@@ -83,7 +84,7 @@ struct State : mrpp::bench::MidRunState {
 };
 
 std::unique_ptr<mrpp::planning::Planner> make_fp() {
-  return mrpp::planning::make_planner("fragment-space-time");
+  return mrpp::planners::make_planner("fragment-space-time");
 }
 
 void report(benchmark::State& state, const mrpp::map::Map& m, const State& s,
@@ -125,22 +126,22 @@ void run(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots, u
 }
 
 void BM_fp_default_map_10_robots_warm(benchmark::State& state) {
-  run(state, mrpp::map::default_map(), 10, 1, Cache::kWarm);
+  run(state, *mrpp::map::default_map(), 10, 1, Cache::kWarm);
 }
 void BM_fp_default_map_10_robots_cold(benchmark::State& state) {
-  run(state, mrpp::map::default_map(), 10, 1, Cache::kCold);
+  run(state, *mrpp::map::default_map(), 10, 1, Cache::kCold);
 }
 void BM_fp_default_map_10_robots_fresh(benchmark::State& state) {
-  run(state, mrpp::map::default_map(), 10, 1, Cache::kFresh);
+  run(state, *mrpp::map::default_map(), 10, 1, Cache::kFresh);
 }
 void BM_fp_farm_10k_200_robots_warm(benchmark::State& state) {
-  run(state, mrpp::bench::farm_10k(), 200, 2, Cache::kWarm);
+  run(state, *mrpp::bench::farm_10k(), 200, 2, Cache::kWarm);
 }
 void BM_fp_farm_10k_200_robots_cold(benchmark::State& state) {
-  run(state, mrpp::bench::farm_10k(), 200, 2, Cache::kCold);
+  run(state, *mrpp::bench::farm_10k(), 200, 2, Cache::kCold);
 }
 void BM_fp_farm_10k_200_robots_fresh(benchmark::State& state) {
-  run(state, mrpp::bench::farm_10k(), 200, 2, Cache::kFresh);
+  run(state, *mrpp::bench::farm_10k(), 200, 2, Cache::kFresh);
 }
 
 // In a running simulation: 200 robots for 180 simulated seconds on the same farm (seed 1), every
@@ -149,8 +150,7 @@ void BM_fp_farm_10k_200_robots_fresh(benchmark::State& state) {
 // instances a robot or two have moved, so most filtered routes are reused.
 void BM_fp_farm_10k_200_robots_in_run(benchmark::State& state) {
   mrpp::sim::SimulationConfig cfg;
-  cfg.map =
-      std::shared_ptr<const mrpp::map::Map>(&mrpp::bench::farm_10k(), [](const mrpp::map::Map*) {});
+  cfg.map = mrpp::bench::farm_10k();
   cfg.fleet = mrpp::sim::uniform_fleet(200, 0.8);
   cfg.planner = "fragment-space-time";
   cfg.duration = 180.0;

@@ -75,7 +75,7 @@ std::string farm_text(std::size_t tunnels) {
 /// Copies of the default farm's text with renamed nodes, all at the same place.
 std::string stacked_farms(int copies) {
   std::ostringstream out;
-  mrpp::io::write_tmap2(mrpp::map::default_map(), out);
+  mrpp::io::write_tmap2(*mrpp::map::default_map(), out);
   const std::string one = out.str();
   const std::size_t nodes_at = one.find("nodes:\n") + 7, tail_at = one.find("\npointset:");
   const std::string body = one.substr(nodes_at, tail_at - nodes_at);

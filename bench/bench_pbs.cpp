@@ -43,7 +43,7 @@ void run(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots, u
 }
 
 void BM_pbs_default_map_10_robots(benchmark::State& state) {
-  run(state, mrpp::map::default_map(), 10, 1);
+  run(state, *mrpp::map::default_map(), 10, 1);
 }
 BENCHMARK(BM_pbs_default_map_10_robots)
     ->Arg(mrpp::planners::PbsParams{}.max_attempts)
@@ -51,7 +51,7 @@ BENCHMARK(BM_pbs_default_map_10_robots)
     ->Unit(benchmark::kMicrosecond);
 
 void BM_pbs_farm_10k_200_robots(benchmark::State& state) {
-  run(state, mrpp::bench::farm_10k(), 200, 2);
+  run(state, *mrpp::bench::farm_10k(), 200, 2);
 }
 BENCHMARK(BM_pbs_farm_10k_200_robots)
     ->Arg(mrpp::planners::PbsParams{}.max_attempts)

@@ -1,4 +1,4 @@
-// One shortest path on the embedded default map (issue 2 target: under 20 microseconds), by
+// One shortest path on the embedded default map (target: under 20 microseconds), by
 // distance and by time, between fixed pseudo-random node pairs.
 #include <benchmark/benchmark.h>
 
@@ -10,7 +10,7 @@
 namespace {
 
 void shortest_path(benchmark::State& state, mrpp::routing::CostMetric metric) {
-  const mrpp::map::Map& m = mrpp::map::default_map();
+  const mrpp::map::Map& m = *mrpp::map::default_map();
   mrpp::routing::RouteSearch search(m);
   std::mt19937 rng(42);
   std::vector<std::pair<mrpp::NodeId, mrpp::NodeId>> queries(256);

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "mrpp/map/default_map.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/fleet.hpp"
 #include "mrpp/sim/simulator.hpp"
@@ -21,9 +22,7 @@ namespace {
 
 void run(benchmark::State& state, const std::string& planner) {
   mrpp::sim::SimulationConfig cfg;
-  // The default map is never freed: share it without owning it.
-  cfg.map = std::shared_ptr<const mrpp::map::Map>(&mrpp::map::default_map(),
-                                                  [](const mrpp::map::Map*) {});
+  cfg.map = mrpp::map::default_map();
   cfg.fleet = mrpp::sim::uniform_fleet(10, 0.8);
   cfg.planner = planner;
   cfg.duration = 3600.0;
@@ -51,7 +50,7 @@ void run(benchmark::State& state, const std::string& planner) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (const auto& info : mrpp::planning::planner_registry()) {
+  for (const auto& info : mrpp::planners::planner_registry()) {
     const std::string name = "BM_sim_1h_10_robots_default_map/" + info.name;
     benchmark::RegisterBenchmark(name.c_str(),
                                  [planner = info.name](benchmark::State& s) { run(s, planner); })

@@ -4,6 +4,7 @@
 // distinct free goal, half of them already planned for their task. Fixed seed.
 
 #include <fmt/format.h>
+#include <memory>
 
 #include <algorithm>
 #include <deque>
@@ -69,8 +70,8 @@ struct MidRunState {
 
 /// The benchmarks' large farm: 10 tunnels x 20 rows x 46 nodes (460 m rows) with two-lane
 /// headlands, 10,006 nodes. Built once.
-inline const mrpp::map::Map& farm_10k() {
-  static const mrpp::map::Map m = [] {
+inline std::shared_ptr<const mrpp::map::Map> farm_10k() {
+  static const auto m = std::make_shared<const mrpp::map::Map>([] {
     mrpp::map::PolytunnelParams p;
     p.name = "farm_10k";
     p.tunnels = 10;
@@ -78,7 +79,7 @@ inline const mrpp::map::Map& farm_10k() {
     p.nodes_per_row = 46;
     p.row_length = 460.0;
     return mrpp::map::generate_polytunnel(p);
-  }();
+  }());
   return m;
 }
 

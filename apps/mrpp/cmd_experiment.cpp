@@ -1,5 +1,5 @@
 // `mrpp experiment`: the paper's evaluation grid on one map, in parallel, with the table and the
-// figures; `mrpp trial`: one cell of that grid, as emitted by `experiment --emit-jobs`.
+// figures (its cells, as `experiment --emit-jobs` lists them, run with `mrpp trial`).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -14,10 +14,12 @@
 #include "commands.hpp"
 #include "map_loading.hpp"
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/number_list.hpp"
 #include "mrpp/core/text.hpp"
 #include "mrpp/experiment/aggregate.hpp"
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/io/files.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "validators.hpp"
 
@@ -51,7 +53,7 @@ experiment::ExperimentSpec make_spec(const GridOptions& g) {
   s.map = load_map(g.map_file);
   s.map_file = g.map_file;
   if (g.planners == "all") {
-    for (const auto& p : planning::planner_registry()) s.planners.push_back(p.name);
+    for (const auto& p : planners::planner_registry()) s.planners.push_back(p.name);
   } else {
     std::string_view rest(g.planners);
     while (!rest.empty()) {
@@ -60,9 +62,9 @@ experiment::ExperimentSpec make_spec(const GridOptions& g) {
       rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
     }
   }
-  for (auto v : experiment::parse_number_list(g.robots, "--robots", 1, kMaxRobots))
+  for (auto v : text::parse_number_list(g.robots, "--robots", 1, kMaxRobots))
     s.robots.push_back(static_cast<int>(v));
-  for (auto v : experiment::parse_number_list(g.seeds, "--seeds", 0))
+  for (auto v : text::parse_number_list(g.seeds, "--seeds", 0))
     s.seeds.push_back(static_cast<std::uint64_t>(v));
   s.duration_s = g.duration;
   s.speed = g.speed;
@@ -180,52 +182,6 @@ void add_experiment_command(CLI::App& app) {
     std::cout << experiment::render_summary_md(report.summary);
     std::printf("\nwrote %s/{trials.csv,summary.md,summary.json,manifest.json%s}\n",
                 text::one_line(opt->out).c_str(), a.plots ? ",fig_*.png,fig_*.svg" : "");
-  });
-}
-
-void add_trial_command(CLI::App& app) {
-  struct Options {
-    GridOptions grid;
-    std::string planner, out;
-    int robots = 10;
-    std::uint64_t seed = 1;
-  };
-  auto opt = std::make_shared<Options>();
-  CLI::App* cmd =
-      app.add_subcommand("trial", "Run one experiment trial and write its result as JSON");
-  cmd->add_option("--map", opt->grid.map_file, "map file (default: the embedded default map)");
-  cmd->add_option("--planner", opt->planner, "planner name")->required();
-  cmd->add_option("--robots", opt->robots, "fleet size (1 to 10000)")
-      ->required()
-      ->check(whole_number(1, kMaxRobots));
-  cmd->add_option("--seed", opt->seed, "seed (0 to 2^64-1)")->required()->check(seed_number());
-  cmd->add_option("--duration", opt->grid.duration, "simulated seconds (above 0, at most 1000000)")
-      ->capture_default_str()
-      ->check(number_in(0.0, kMaxDuration, true));
-  cmd->add_option("--speed", opt->grid.speed, "robot speed, m/s")
-      ->capture_default_str()
-      ->check(positive_number());
-  cmd->add_option("--out", opt->out, "trial JSON file to write")->required();
-  cmd->callback([opt] {
-    files::check_distinct({{"--map", opt->grid.map_file}}, {{"--out", opt->out}});
-    const std::filesystem::path out(opt->out);
-    if (out.has_parent_path()) files::make_folders(out.parent_path());
-    files::OutputFile file(out, "trial file");
-    experiment::ExperimentSpec spec;
-    spec.map = load_map(opt->grid.map_file);
-    spec.map_file = opt->grid.map_file;
-    spec.planners = {opt->planner};
-    spec.robots = {opt->robots};
-    spec.seeds = {opt->seed};
-    spec.duration_s = opt->grid.duration;
-    spec.speed = opt->grid.speed;
-    experiment::validate_spec(spec);
-    const experiment::TrialResult t =
-        experiment::run_trial(spec, {opt->planner, opt->robots, opt->seed});
-    nlohmann::json j;
-    experiment::to_json(j, t);
-    file.stream() << j.dump(2) << "\n";
-    file.commit();
   });
 }
 

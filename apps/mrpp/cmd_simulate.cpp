@@ -1,4 +1,4 @@
-// `mrpp simulate`: one lifelong simulation run; `mrpp planners`: what can be run.
+// `mrpp simulate`: one lifelong simulation run.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -148,22 +148,6 @@ void add_simulate_command(CLI::App& app) {
     // With an output on standard output, the report goes to standard error.
     const bool stdout_taken = files::is_stdout(opt->trace) || files::is_stdout(opt->metrics_json);
     print_metrics(stdout_taken ? stderr : stdout, r, c);
-  });
-}
-
-void add_planners_command(CLI::App& app) {
-  CLI::App* cmd =
-      app.add_subcommand("planners", "List the registered planners and their parameters");
-  cmd->callback([] {
-    for (const planning::PlannerInfo& p : planning::planner_registry()) {
-      fmt::print("{:<22} {}\n", p.name, p.description);
-      for (const planning::ParamSpec& s : p.params) {
-        std::string choices;
-        for (const auto& c : s.choices) choices += (choices.empty() ? " {" : "|") + c;
-        if (!choices.empty()) choices += "}";
-        fmt::print("    --param {}={}{}  {}\n", s.name, s.default_value, choices, s.description);
-      }
-    }
   });
 }
 

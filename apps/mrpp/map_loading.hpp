@@ -11,7 +11,7 @@ namespace mrpp::cli {
 
 /// The map in `path`, or the embedded default map when `path` is empty.
 inline std::shared_ptr<const map::Map> load_map(const std::string& path) {
-  if (path.empty()) return std::shared_ptr<const map::Map>(&map::default_map(), [](auto*) {});
+  if (path.empty()) return map::default_map();
   return std::make_shared<const map::Map>(io::read_map(path));
 }
 

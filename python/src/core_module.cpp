@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/number_list.hpp"
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/experiment/trials.hpp"
 #include "mrpp/io/files.hpp"
@@ -33,6 +34,7 @@
 #include "mrpp/map/map_stats.hpp"
 #include "mrpp/map/polytunnel.hpp"
 #include "mrpp/metrics/metrics.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/route_search.hpp"
 #include "mrpp/sim/simulator.hpp"
@@ -243,7 +245,7 @@ const char* type_name(planning::ParamType t) {
 
 py::list planners() {
   py::list out;
-  for (const planning::PlannerInfo& p : planning::planner_registry()) {
+  for (const planning::PlannerInfo& p : planners::planner_registry()) {
     py::list params;
     for (const planning::ParamSpec& s : p.params) {
       params.append(
@@ -419,9 +421,9 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "default_map",
       [] {
-        // The library's default map lives for the whole process; share it without a copy.
-        static const auto shared = std::make_shared<MapHandle>(MapHandle{
-            std::shared_ptr<const mrpp::map::Map>(&mrpp::map::default_map(), [](auto*) {}), {}});
+        // The library shares one default map; the handle shares it without a copy.
+        static const auto shared =
+            std::make_shared<MapHandle>(MapHandle{mrpp::map::default_map(), {}});
         return shared;
       },
       "The embedded default map.");
@@ -447,7 +449,7 @@ PYBIND11_MODULE(_core, m) {
         py::arg("seeds"), py::arg("duration"), py::arg("speed"), py::arg("jobs"),
         py::arg("progress"));
   m.def("trial_columns", &trial_columns, "The trials.csv columns, in order.");
-  m.def("parse_number_list", &mrpp::experiment::parse_number_list, py::arg("text"), py::arg("what"),
+  m.def("parse_number_list", &mrpp::text::parse_number_list, py::arg("text"), py::arg("what"),
         py::arg("min") = std::numeric_limits<std::int64_t>::min(),
         py::arg("max") = std::numeric_limits<std::int64_t>::max(),
         "'5-10', '5,7,9' or '3' as a list of numbers from min to max.");

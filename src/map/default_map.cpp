@@ -6,9 +6,10 @@ PolytunnelParams default_polytunnel_params() {
   return PolytunnelParams{};
 }
 
-const Map& default_map() {
+std::shared_ptr<const Map> default_map() {
   // A function-local static is initialised once, thread-safely, on first use (C++11 and later).
-  static const Map map = generate_polytunnel(default_polytunnel_params());
+  static const auto map =
+      std::make_shared<const Map>(generate_polytunnel(default_polytunnel_params()));
   return map;
 }
 

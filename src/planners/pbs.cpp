@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/planning/plan_check.hpp"
 
 namespace mrpp::planners {
 
@@ -27,25 +28,93 @@ std::uint64_t rule_hash(PbsRule r) {
 
 }  // namespace
 
+/// Everything one planning instance's search uses, kept between instances so that its buffers
+/// are reused. `self` is the planner running it (set by run()): the BasePlanner services
+/// (groups, filtered routing, held nodes) and the parameters and statistics live there.
+struct PbsPlanner::Search {
+  struct Candidate {
+    std::uint32_t rules_begin = 0, rules_size = 0;  // into rule_arena
+    std::uint32_t parent = kNone;                   // candidate index; kNone for the root
+    PbsRule added{};                                // the rule added to the parent's set
+    std::uint32_t table = kNone;                    // route-table slot while needed
+    std::uint32_t pending_children = 0;             // children queued, not yet tested
+    std::uint64_t hash = 0;
+  };
+  struct Entry {  // one robot on one node, in the conflict index
+    RobotId robot;
+    std::uint32_t next;  // next entry on the same node, kNone at the end
+  };
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+
+  void run(PbsPlanner& planner, const planning::PlanningContext& ctx, planning::Plan& plan);
+  void prepare(const planning::PlanningContext& ctx);
+  void order_and_ancestors(const Candidate& c);
+  bool is_ancestor(RobotId a, RobotId of) const;
+  void route_robot(RobotId x, std::vector<std::vector<NodeId>>& table);
+  // Conflicting pairs of `table` under the current order; sets first_conflict_.
+  int find_conflicts(const std::vector<std::vector<NodeId>>& table);
+  bool try_enqueue(std::uint32_t parent, PbsRule added);
+  bool find_rule_set(std::uint32_t begin, std::uint32_t size, std::uint64_t hash,
+                     std::size_t& slot) const;
+  std::uint32_t acquire_table();
+  void release_table(Candidate& c);
+
+  PbsPlanner* self = nullptr;
+  // Per instance (buffers reused across instances):
+  std::size_t n_ = 0, words_ = 0;
+  std::vector<char> routable_;         // allowed to route (new or active with a goal to reach)
+  std::vector<std::uint32_t> key_;     // order key: routable first, then name rank
+  std::vector<Candidate> candidates_;  // every rule set queued this instance
+  std::vector<std::uint32_t> open_;    // candidates not tested yet (a queue, or a stack)
+  std::vector<PbsRule> rule_arena_;
+  std::vector<std::uint32_t> rule_index_;  // open-addressing set of candidate indices
+  std::vector<std::vector<std::vector<NodeId>>> tables_;  // route tables, one per slot
+  std::vector<std::uint32_t> free_tables_;
+  // Order and ancestors of the candidate being tested:
+  std::vector<RobotId> order_;
+  std::vector<std::uint32_t> pos_;  // position in order_
+  std::vector<std::uint64_t> anc_;  // n_ x words_ bits: ancestors under the rules
+  std::vector<std::uint32_t> indeg_, child_begin_, child_list_;
+  std::vector<std::uint32_t> heap_;
+  std::vector<char> affected_;
+  std::vector<NodeId> extra_;  // blocked nodes from the ancestors' routes
+  // Conflict index:
+  std::vector<std::uint32_t> node_head_;
+  std::vector<NodeId> touched_;
+  std::vector<Entry> entries_;
+  std::vector<std::uint64_t> pair_bits_;  // n_ x n_ bits, robot ids
+  std::vector<PbsRule> conflicts_;
+  PbsRule first_conflict_{};
+  routing::NodeSet reserved_;
+};
+
 PbsPlanner::PbsPlanner(PbsParams params, planning::DeferralParams deferral)
-    : BasePlanner(deferral), params_(params) {
+    : BasePlanner(deferral), params_(params), search_(std::make_unique<Search>()) {
   if (params_.max_attempts < 1)
     throw ConfigError(fmt::format("planner 'pbs': max_attempts must be at least 1, got {}",
                                   params_.max_attempts));
 }
 
-void PbsPlanner::prepare(const planning::PlanningContext& ctx) {
+PbsPlanner::~PbsPlanner() = default;
+PbsPlanner::PbsPlanner(PbsPlanner&&) noexcept = default;
+PbsPlanner& PbsPlanner::operator=(PbsPlanner&&) noexcept = default;
+
+void PbsPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) {
+  search_->run(*this, ctx, plan);
+}
+
+void PbsPlanner::Search::prepare(const planning::PlanningContext& ctx) {
   n_ = ctx.robots.size();
   words_ = (n_ + 63) / 64;
-  const planning::Groups g = get_groups(ctx);
+  const planning::Groups g = self->get_groups(ctx);
   routable_.assign(n_, 0);
   for (const auto* group : {&g.new_active, &g.active}) {
-    for (RobotId id : *group) routable_[id] = allow_routing(ctx.robots[id]) ? 1 : 0;
+    for (RobotId id : *group) routable_[id] = self->allow_routing(ctx.robots[id]) ? 1 : 0;
   }
   // Order key: robots that route first (prio -1 in the paper), the rest last (+inf); by name.
   std::vector<RobotId> all(n_);
   for (RobotId id = 0; id < n_; ++id) all[id] = id;
-  const std::vector<RobotId> by_name = get_priorities(all, planning::Heuristic::kName);
+  const std::vector<RobotId> by_name = self->get_priorities(all, planning::Heuristic::kName);
   key_.assign(n_, 0);
   for (std::size_t i = 0; i < n_; ++i) {
     const RobotId id = by_name[i];
@@ -70,11 +139,11 @@ void PbsPlanner::prepare(const planning::PlanningContext& ctx) {
   affected_.resize(n_);
 }
 
-bool PbsPlanner::is_ancestor(RobotId a, RobotId of) const {
+bool PbsPlanner::Search::is_ancestor(RobotId a, RobotId of) const {
   return (anc_[of * words_ + a / 64] >> (a % 64)) & 1u;
 }
 
-void PbsPlanner::order_and_ancestors(const Candidate& c) {
+void PbsPlanner::Search::order_and_ancestors(const Candidate& c) {
   const PbsRule* rules = rule_arena_.data() + c.rules_begin;
   // Children lists of the rule DAG (counting sort by the earlier robot).
   indeg_.assign(n_, 0);
@@ -121,7 +190,7 @@ void PbsPlanner::order_and_ancestors(const Candidate& c) {
   if (order_.size() != n_) throw std::logic_error("pbs: a rule set with a cycle was queued");
 }
 
-void PbsPlanner::route_robot(RobotId x, std::vector<std::vector<NodeId>>& table) {
+void PbsPlanner::Search::route_robot(RobotId x, std::vector<std::vector<NodeId>>& table) {
   // GetAgentsToConsider: every ancestor under the rules; their routes are blocked.
   extra_.clear();
   for (std::size_t w = 0; w < words_; ++w) {
@@ -130,14 +199,14 @@ void PbsPlanner::route_robot(RobotId x, std::vector<std::vector<NodeId>>& table)
       extra_.insert(extra_.end(), table[y].begin(), table[y].end());
     }
   }
-  const routing::NodeSet& blocked = held_by_others(x, extra_);
+  const routing::NodeSet& blocked = self->held_by_others(x, extra_);
   std::vector<NodeId>& mine = table[x];
   mine.clear();
-  if (auto route = route_for_active(ctx().robots[x], &blocked))
+  if (auto route = self->route_for_active(self->ctx().robots[x], &blocked))
     mine.assign(route->nodes.begin(), route->nodes.end());
 }
 
-int PbsPlanner::find_conflicts(const std::vector<std::vector<NodeId>>& table) {
+int PbsPlanner::Search::find_conflicts(const std::vector<std::vector<NodeId>>& table) {
   entries_.clear();
   touched_.clear();
   conflicts_.clear();
@@ -176,8 +245,8 @@ int PbsPlanner::find_conflicts(const std::vector<std::vector<NodeId>>& table) {
   return static_cast<int>(conflicts_.size());
 }
 
-bool PbsPlanner::find_rule_set(std::uint32_t begin, std::uint32_t size, std::uint64_t hash,
-                               std::size_t& slot) const {
+bool PbsPlanner::Search::find_rule_set(std::uint32_t begin, std::uint32_t size, std::uint64_t hash,
+                                       std::size_t& slot) const {
   const std::size_t mask = rule_index_.size() - 1;
   for (slot = hash & mask; rule_index_[slot] != kNone; slot = (slot + 1) & mask) {
     const Candidate& c = candidates_[rule_index_[slot]];
@@ -189,7 +258,7 @@ bool PbsPlanner::find_rule_set(std::uint32_t begin, std::uint32_t size, std::uin
   return false;
 }
 
-bool PbsPlanner::try_enqueue(std::uint32_t parent, PbsRule added) {
+bool PbsPlanner::Search::try_enqueue(std::uint32_t parent, PbsRule added) {
   // GetRulesets: skip a child whose new rule closes a cycle (second already before first). A
   // conflict never joins a robot to one of its ancestors (it avoided their routes), so this is a
   // guard only.
@@ -233,7 +302,7 @@ bool PbsPlanner::try_enqueue(std::uint32_t parent, PbsRule added) {
   return true;
 }
 
-std::uint32_t PbsPlanner::acquire_table() {
+std::uint32_t PbsPlanner::Search::acquire_table() {
   if (free_tables_.empty()) {
     tables_.emplace_back(n_);
     return static_cast<std::uint32_t>(tables_.size() - 1);
@@ -243,15 +312,17 @@ std::uint32_t PbsPlanner::acquire_table() {
   return s;
 }
 
-void PbsPlanner::release_table(Candidate& c) {
+void PbsPlanner::Search::release_table(Candidate& c) {
   if (c.table == kNone) return;
   free_tables_.push_back(c.table);
   c.table = kNone;
 }
 
-void PbsPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) {
+void PbsPlanner::Search::run(PbsPlanner& planner, const planning::PlanningContext& ctx,
+                             planning::Plan& plan) {
+  self = &planner;
   prepare(ctx);
-  stats_ = {};
+  self->stats_ = {};
   // The root: no rules.
   candidates_.push_back(Candidate{});
   open_.assign(1, 0);
@@ -263,9 +334,9 @@ void PbsPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan&
   std::uint32_t best = kNone;
   int best_conflicts = 0, best_fails = 0;
   int unavoidable = 0;
-  const bool fifo = params_.search == PbsSearch::kFifo;
+  const bool fifo = self->params_.search == PbsSearch::kFifo;
   std::size_t head = 0;  // FIFO: open_[head] is next; LIFO: open_.back() is
-  while (head < open_.size() && stats_.attempts < params_.max_attempts) {
+  while (head < open_.size() && self->stats_.attempts < self->params_.max_attempts) {
     std::uint32_t ci = 0;
     if (fifo) {
       ci = open_[head++];
@@ -273,7 +344,7 @@ void PbsPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan&
       ci = open_.back();
       open_.pop_back();
     }
-    ++stats_.attempts;
+    ++self->stats_.attempts;
     order_and_ancestors(candidates_[ci]);
     const std::uint32_t slot = acquire_table();
     candidates_[ci].table = slot;
@@ -310,7 +381,7 @@ void PbsPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan&
       if (best != kNone && candidates_[best].pending_children == 0)
         release_table(candidates_[best]);
       best = ci;
-      stats_.best_attempt = stats_.attempts;
+      self->stats_.best_attempt = self->stats_.attempts;
       best_conflicts = conflicts;
       best_fails = fails;
     }
@@ -338,58 +409,24 @@ void PbsPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan&
     const bool clash =
         std::any_of(route.begin(), route.end(), [&](NodeId v) { return reserved_.contains(v); });
     if (clash) {
-      stats_.made_to_wait.push_back(x);
+      self->stats_.made_to_wait.push_back(x);
       continue;
     }
     for (NodeId v : route) reserved_.insert(v);
     plan.paths[x] = route;
   }
-  stats_.conflicts = best_conflicts;
-  stats_.fails = best_fails;
-  stats_.unavoidable_fails = unavoidable;
-  stats_.solved = best_conflicts == 0 && best_fails == unavoidable;
-  stats_.rules.assign(rule_arena_.begin() + chosen.rules_begin,
-                      rule_arena_.begin() + chosen.rules_begin + chosen.rules_size);
-  stats_.order = order_;
+  self->stats_.conflicts = best_conflicts;
+  self->stats_.fails = best_fails;
+  self->stats_.unavoidable_fails = unavoidable;
+  self->stats_.solved = best_conflicts == 0 && best_fails == unavoidable;
+  self->stats_.rules.assign(rule_arena_.begin() + chosen.rules_begin,
+                            rule_arena_.begin() + chosen.rules_begin + chosen.rules_size);
+  self->stats_.order = order_;
 
 #ifndef NDEBUG
-  const std::vector<std::string> bad = node_disjointness_violations(ctx, plan);
+  const std::vector<std::string> bad = planning::plan_violations(ctx, plan);
   if (!bad.empty()) throw std::logic_error("pbs: unsafe plan: " + bad.front());
 #endif
-}
-
-std::vector<std::string> node_disjointness_violations(const planning::PlanningContext& ctx,
-                                                      const planning::Plan& plan) {
-  const map::Map& m = *ctx.map;
-  std::vector<std::string> out;
-  auto rname = [&](RobotId id) { return *ctx.robots[id].name; };
-  if (plan.paths.size() != ctx.robots.size()) {
-    out.push_back(fmt::format("{} paths for {} robots", plan.paths.size(), ctx.robots.size()));
-    return out;
-  }
-  std::vector<RobotId> held(m.node_count(), kNoRobot), used(m.node_count(), kNoRobot);
-  for (const planning::RobotView& r : ctx.robots) {
-    for (NodeId n : {r.at, r.leaving}) {
-      if (n != kNoNode) held[n] = r.id;
-    }
-  }
-  for (RobotId id = 0; id < plan.paths.size(); ++id) {
-    const std::vector<NodeId>& p = plan.paths[id];
-    if (p.size() < 2) continue;  // waits
-    if (p.front() != ctx.robots[id].at)
-      out.push_back(fmt::format("robot '{}': path starts at '{}', not at '{}'", rname(id),
-                                m.node(p.front()).name, m.node(ctx.robots[id].at).name));
-    for (NodeId v : p) {
-      if (held[v] != kNoRobot && held[v] != id)
-        out.push_back(fmt::format("robot '{}': path enters '{}', held by robot '{}'", rname(id),
-                                  m.node(v).name, rname(held[v])));
-      if (used[v] != kNoRobot && used[v] != id)
-        out.push_back(fmt::format("robots '{}' and '{}': paths share node '{}'", rname(used[v]),
-                                  rname(id), m.node(v).name));
-      used[v] = id;
-    }
-  }
-  return out;
 }
 
 planning::PlannerInfo pbs_planner_info() {

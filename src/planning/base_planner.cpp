@@ -82,7 +82,7 @@ bool BasePlanner::allow_routing(const RobotView& r) const {
   return r.at < n && r.goal < n;
 }
 
-std::size_t BasePlanner::optimal_route_from(const RobotView& r) {
+std::optional<std::size_t> BasePlanner::optimal_route_from(const RobotView& r) {
   if (optimal_.size() != ctx_->robots.size()) optimal_.assign(ctx_->robots.size(), {});
   OptimalRoute& o = optimal_[r.id];
   if (o.goal == r.goal) {
@@ -98,21 +98,22 @@ std::size_t BasePlanner::optimal_route_from(const RobotView& r) {
     o.nodes = std::move(route->nodes);
     return 0;
   }
-  return std::string::npos;
+  return std::nullopt;
 }
 
 std::span<const NodeId> BasePlanner::empty_map_route(const RobotView& r) {
   if (r.goal == kNoNode || r.goal == r.at) return {};
-  const std::size_t from = optimal_route_from(r);
-  if (from == std::string::npos) return {};
-  return std::span<const NodeId>(optimal_[r.id].nodes).subspan(from);
+  const std::optional<std::size_t> from = optimal_route_from(r);
+  if (!from) return {};
+  return std::span<const NodeId>(optimal_[r.id].nodes).subspan(*from);
 }
 
 std::optional<routing::Route> BasePlanner::route_for_active(const RobotView& r,
                                                             const routing::NodeSet* blocked) {
   if (!allow_routing(r)) return std::nullopt;
-  const std::size_t from = optimal_route_from(r);
-  if (from == std::string::npos) return std::nullopt;  // unreachable even on the empty map
+  const std::optional<std::size_t> found = optimal_route_from(r);
+  if (!found) return std::nullopt;  // unreachable even on the empty map
+  const std::size_t from = *found;
   const std::vector<NodeId>& opt = optimal_[r.id].nodes;
   bool clear = true;
   if (blocked) {
@@ -277,10 +278,9 @@ double BasePlanner::distance_to_goal(const RobotView& r) {
   if (std::isnan(d)) {
     d = std::numeric_limits<double>::infinity();
     if (r.goal != kNoNode) {
-      const std::size_t from = optimal_route_from(r);
-      if (from != std::string::npos) {
+      if (const std::optional<std::size_t> from = optimal_route_from(r)) {
         const auto& nodes = optimal_[r.id].nodes;
-        d = routing::route_length(map(), std::span<const NodeId>(nodes).subspan(from)) +
+        d = routing::route_length(map(), std::span<const NodeId>(nodes).subspan(*from)) +
             r.remaining_length;
       }
     }

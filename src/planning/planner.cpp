@@ -1,12 +1,10 @@
+#include "mrpp/planning/planner.hpp"
+
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 
 #include "mrpp/core/error.hpp"
-#include "mrpp/planners/naive.hpp"
-#include "mrpp/planners/prioritised.hpp"
-#include "mrpp/planning/planner.hpp"
-#include "planners/registered.hpp"
 
 namespace mrpp::planning {
 
@@ -76,27 +74,6 @@ bool ParamValues::get_bool(const std::string& name) const {
 }
 const std::string& ParamValues::get_choice(const std::string& name) const {
   return raw(name);
-}
-
-const std::vector<PlannerInfo>& planner_registry() {
-  // Explicit list, in the paper's order: no static-initialisation tricks.
-  static const std::vector<PlannerInfo> registry = planners::registered_planners();
-  return registry;
-}
-
-const PlannerInfo& planner_info(std::string_view name) {
-  for (const PlannerInfo& p : planner_registry()) {
-    if (p.name == name) return p;
-  }
-  std::string known;
-  for (const PlannerInfo& p : planner_registry()) known += (known.empty() ? "" : ", ") + p.name;
-  throw UnknownNameError(fmt::format("unknown planner '{}' (known: {})", name, known));
-}
-
-std::unique_ptr<Planner> make_planner(std::string_view name,
-                                      const std::map<std::string, std::string>& params) {
-  const PlannerInfo& info = planner_info(name);
-  return info.make(ParamValues(info.params, params, name));
 }
 
 }  // namespace mrpp::planning

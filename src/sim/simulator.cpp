@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/connectivity.hpp"
 #include "mrpp/routing/route_search.hpp"
@@ -108,7 +109,7 @@ void Simulation::validate_and_place() {
         "{} robots do not fit map '{}' with {} nodes: every robot needs a node to stand on and a "
         "free node as its goal",
         cfg_.fleet.size(), m_.name(), n_nodes));
-  planner_ = planning::make_planner(cfg_.planner, cfg_.planner_params);
+  planner_ = planners::make_planner(cfg_.planner, cfg_.planner_params);
   interlock_ = !planner_->allows_collisions();
 
   robots_.resize(cfg_.fleet.size());

@@ -40,7 +40,7 @@ class CliOutputs : public ::testing::Test {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = std::make_unique<mrpp::test::TempDir>("cli", info->name());
     map_ = path("m.tmap2");
-    mrpp::io::write_tmap2(mrpp::map::default_map(), map_);
+    mrpp::io::write_tmap2(*mrpp::map::default_map(), map_);
     map_bytes_ = read_text(map_);
   }
   fs::path path(const std::string& name) const { return dir_->path() / name; }

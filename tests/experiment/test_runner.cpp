@@ -9,6 +9,7 @@
 #include <string>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/core/number_list.hpp"
 #include "mrpp/experiment/aggregate.hpp"
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/map/default_map.hpp"
@@ -21,7 +22,7 @@ using mrpp::experiment::ExperimentSpec;
 namespace {
 
 std::shared_ptr<const mrpp::map::Map> default_map_ptr() {
-  return {&mrpp::map::default_map(), [](auto*) {}};
+  return mrpp::map::default_map();
 }
 
 ExperimentSpec tiny_spec() {
@@ -116,8 +117,8 @@ TEST(Runner, RejectsBadSpecsBeforeRunning) {
   EXPECT_THROW(mrpp::experiment::validate_spec(s), mrpp::ConfigError);
 }
 
-TEST(Runner, ParsesNumberLists) {
-  using mrpp::experiment::parse_number_list;
+TEST(NumberList, ParsesRangesAndCommaLists) {
+  using mrpp::text::parse_number_list;
   EXPECT_EQ(parse_number_list("5-8", "x"), (std::vector<std::int64_t>{5, 6, 7, 8}));
   EXPECT_EQ(parse_number_list("1,3,10-11", "x"), (std::vector<std::int64_t>{1, 3, 10, 11}));
   EXPECT_THROW(parse_number_list("", "x"), mrpp::ConfigError);

@@ -354,8 +354,8 @@ TEST(Polytunnel, RowEndsNames) {
 // directed edges within 1 %, undirected length within 1 % and not under 3.6 km.
 
 TEST(DefaultMap, ExactStatistics) {
-  const Map& m = mrpp::map::default_map();
-  EXPECT_EQ(&m, &mrpp::map::default_map()) << "built once";
+  const Map& m = *mrpp::map::default_map();
+  EXPECT_EQ(&m, mrpp::map::default_map().get()) << "built once";
   EXPECT_EQ(m.name(), "polytunnel_farm");
 
   EXPECT_EQ(m.node_count(), 414u);  // 24 x 13 rows + 2 x 2 x 24 headland + 5 road + packhouse
@@ -423,7 +423,7 @@ TEST(DefaultMap, LongRoadVariant) {
 }
 
 TEST(DefaultMap, RowsAreLongSingleTrackCorridors) {
-  const Map& m = mrpp::map::default_map();
+  const Map& m = *mrpp::map::default_map();
   const PolytunnelParams p = mrpp::map::default_polytunnel_params();
   EXPECT_DOUBLE_EQ(p.row_speed, 0.5);
   EXPECT_DOUBLE_EQ(p.headland_speed, 1.0);
@@ -460,7 +460,7 @@ TEST(DefaultMap, ParamsAreTheStructDefaults) {
   EXPECT_EQ(d.nodes_per_row, s.nodes_per_row);
   EXPECT_EQ(d.road_nodes, s.road_nodes);
   EXPECT_EQ(d.road_length, s.road_length);
-  expect_same_map(mrpp::map::generate_polytunnel(s), mrpp::map::default_map());
+  expect_same_map(mrpp::map::generate_polytunnel(s), *mrpp::map::default_map());
 }
 
 TEST(Polytunnel, Deterministic) {
@@ -557,7 +557,7 @@ TEST(GenerateCommand, WritesTheDefaultMapAndTakesOptions) {
   const auto file = dir / "default.tmap2";
   ASSERT_EQ(run("map generate polytunnel -o " + file.string()), 0);
   const Map read = mrpp::io::read_tmap2(file);
-  expect_equivalent(read, mrpp::map::default_map());
+  expect_equivalent(read, *mrpp::map::default_map());
 
   const auto small = dir / "small.tmap2";
   ASSERT_EQ(run("map generate polytunnel --tunnels 1 --rows-per-tunnel 3 --nodes-per-row 2 "

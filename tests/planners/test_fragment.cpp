@@ -31,6 +31,8 @@
 
 #include "mrpp/map/map.hpp"
 #include "mrpp/planners/fragment.hpp"
+#include "mrpp/planners/registry.hpp"
+#include "mrpp/planning/plan_check.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
 #include "support/ascii_map.hpp"
@@ -120,51 +122,11 @@ class Scene {
   std::vector<RobotView> robots_;
 };
 
-/// The safety invariant, as violations (empty: safe): every path of two or more nodes starts at
-/// the robot's node, follows allowed edges, visits no node twice, shares no node with another
-/// robot's path and enters no node another robot holds.
-std::vector<std::string> violations(const PlanningContext& ctx, const Plan& plan) {
-  std::vector<std::string> bad;
-  const Map& m = *ctx.map;
-  if (plan.paths.size() != ctx.robots.size()) {
-    bad.push_back(fmt::format("{} paths for {} robots", plan.paths.size(), ctx.robots.size()));
-    return bad;
-  }
-  std::map<NodeId, RobotId> used, held;
-  for (const RobotView& r : ctx.robots) {
-    held[r.at] = r.id;
-    if (r.leaving != kNoNode) held[r.leaving] = r.id;
-  }
-  for (const RobotView& r : ctx.robots) {
-    const auto& p = plan.paths[r.id];
-    if (p.size() < 2) continue;
-    if (p.front() != r.at)
-      bad.push_back(fmt::format("{}: path starts at {}, not at {}", *r.name, m.node(p.front()).name,
-                                m.node(r.at).name));
-    std::set<NodeId> mine;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      const std::string& nn = m.node(p[k]).name;
-      if (k > 0) {
-        auto e = m.find_edge(p[k - 1], p[k]);
-        if (!e || !r.permissions->allows(*e))
-          bad.push_back(fmt::format("{}: no edge {} -> {}", *r.name, m.node(p[k - 1]).name, nn));
-      }
-      if (!mine.insert(p[k]).second) bad.push_back(fmt::format("{}: visits {} twice", *r.name, nn));
-      auto h = held.find(p[k]);
-      if (h != held.end() && h->second != r.id)
-        bad.push_back(
-            fmt::format("{}: enters {} held by {}", *r.name, nn, *ctx.robots[h->second].name));
-      auto [u, fresh] = used.emplace(p[k], r.id);
-      if (!fresh && u->second != r.id)
-        bad.push_back(fmt::format("{} and {} both drive through {}", *ctx.robots[u->second].name,
-                                  *r.name, nn));
-    }
-  }
-  return bad;
-}
+// The safety invariant: the shared plan checker (mrpp/planning/plan_check.hpp).
+using mrpp::planning::plan_violations;
 
 void expect_safe(const PlanningContext& ctx, const Plan& plan) {
-  const auto bad = violations(ctx, plan);
+  const auto bad = plan_violations(ctx, plan);
   EXPECT_TRUE(bad.empty()) << bad.front();
 }
 
@@ -293,7 +255,7 @@ TEST(FragmentHandWorked, HeadOnInARowThroughTheRegistry) {
   s.add({.name = "B", .at = "b1", .goal = "r1"});
   for (const char* name : {"fragment-space-only", "fragment-space-time"}) {
     SCOPED_TRACE(name);
-    auto p = mrpp::planning::make_planner(name, {{"pass", "none"}, {"deferral", "false"}});
+    auto p = mrpp::planners::make_planner(name, {{"pass", "none"}, {"deferral", "false"}});
     auto* fp = dynamic_cast<FragmentPlanner*>(p.get());
     ASSERT_NE(fp, nullptr);
     const Plan plan = p->plan(s.ctx());
@@ -303,7 +265,7 @@ TEST(FragmentHandWorked, HeadOnInARowThroughTheRegistry) {
     EXPECT_EQ(s.owner(*fp, "r3"), "A");
     EXPECT_EQ(s.owner(*fp, "r4"), "B");
     // pass=corridor: A, first in order, takes the whole row.
-    auto q = mrpp::planning::make_planner(name, {{"pass", "corridor"}, {"deferral", "false"}});
+    auto q = mrpp::planners::make_planner(name, {{"pass", "corridor"}, {"deferral", "false"}});
     const Plan plan2 = q->plan(s.ctx());
     EXPECT_EQ(plan2.paths[0].size(), 8u);
     EXPECT_EQ(s.names(plan2.paths[1]), (Names{"b1", "HB"}));
@@ -320,7 +282,7 @@ TEST(FragmentHandWorked, RegistryDefaultsMatchFragmentOptionsDefaults) {
   for (FragmentMetric m : {FragmentMetric::kDistance, FragmentMetric::kTime}) {
     const char* name = m == FragmentMetric::kTime ? "fragment-space-time" : "fragment-space-only";
     SCOPED_TRACE(name);
-    auto from_registry = mrpp::planning::make_planner(name, {{"deferral", "false"}});
+    auto from_registry = mrpp::planners::make_planner(name, {{"deferral", "false"}});
     FragmentOptions o;
     o.metric = m;
     FragmentPlanner direct = make_fp(o);
@@ -844,7 +806,7 @@ TEST(FragmentProperty, FirstFragmentsAreDisjointAndAvoidHeldNodes) {
           ++plans;
           with_critical += !plan.critical.empty();
           with_deferral += !plan.deferrals.empty();
-          const auto bad = violations(ctx, plan);
+          const auto bad = plan_violations(ctx, plan);
           if (!bad.empty()) {
             ADD_FAILURE() << "iteration " << it << ", " << label(o) << ", deferral " << deferral
                           << ", instance " << instance << ": " << bad.front() << "\n"
@@ -902,15 +864,18 @@ TEST(FragmentProperty, CheckerCatchesUnsafePlans) {
   };
   Plan plan;
   plan.paths = {ids({"W1", "W2", "J"}), ids({"S2", "S1", "J"})};  // both through J
-  EXPECT_FALSE(violations(s.ctx(), plan).empty());
+  EXPECT_FALSE(plan_violations(s.ctx(), plan).empty());
   plan.paths = {ids({"W1", "W2", "J", "S1", "S2"}), {}};  // into B's node
-  EXPECT_FALSE(violations(s.ctx(), plan).empty());
+  EXPECT_FALSE(plan_violations(s.ctx(), plan).empty());
   plan.paths = {ids({"W2", "J"}), {}};  // not from A's node
-  EXPECT_FALSE(violations(s.ctx(), plan).empty());
+  EXPECT_FALSE(plan_violations(s.ctx(), plan).empty());
   plan.paths = {ids({"W1", "J"}), {}};  // no such edge
-  EXPECT_FALSE(violations(s.ctx(), plan).empty());
+  EXPECT_FALSE(plan_violations(s.ctx(), plan).empty());
+  plan.paths = {ids({"W1", "W2", "W1"}), {}};  // back over its own node
+  EXPECT_EQ(plan_violations(s.ctx(), plan),
+            (std::vector<std::string>{"robot 'A': path visits 'W1' twice"}));
   plan.paths = {ids({"W1", "W2", "J"}), ids({"S2", "S1"})};
-  EXPECT_TRUE(violations(s.ctx(), plan).empty());
+  EXPECT_TRUE(plan_violations(s.ctx(), plan).empty());
 }
 
 // ---- 8. spatial deferral of a head-on deadlock in a dead-end row -------------------------------

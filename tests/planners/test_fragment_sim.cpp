@@ -24,8 +24,7 @@ using mrpp::map::Map;
 
 std::shared_ptr<const Map> sim_map(const std::string& which) {
   if (which == "default") {
-    // The default map is never freed: share it without owning it.
-    return std::shared_ptr<const Map>(&mrpp::map::default_map(), [](const Map*) {});
+    return mrpp::map::default_map();
   }
   static const std::shared_ptr<const Map> clockhouse =
       std::make_shared<const Map>(mrpp::io::read_map(std::filesystem::path(MRPP_DATA_DIR) / "maps" /

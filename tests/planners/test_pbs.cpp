@@ -18,6 +18,8 @@
 #include "mrpp/map/default_map.hpp"
 #include "mrpp/map/map.hpp"
 #include "mrpp/planners/pbs.hpp"
+#include "mrpp/planners/registry.hpp"
+#include "mrpp/planning/plan_check.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/fleet.hpp"
 #include "mrpp/sim/simulator.hpp"
@@ -95,7 +97,7 @@ std::vector<PbsRule> rules(std::initializer_list<std::pair<RobotId, RobotId>> pa
 }
 
 void expect_safe(const Scene& s, const Plan& plan) {
-  const auto bad = mrpp::planners::node_disjointness_violations(s.ctx(), plan);
+  const auto bad = mrpp::planning::plan_violations(s.ctx(), plan);
   EXPECT_TRUE(bad.empty()) << bad.front();
 }
 
@@ -319,17 +321,17 @@ TEST(Pbs, CheckerReportsSharedAndHeldNodes) {
   Plan plan;
   plan.paths = {{m.node_id("P"), m.node_id("M"), m.node_id("Q")},
                 {m.node_id("X"), m.node_id("M"), m.node_id("Y")}};
-  auto bad = mrpp::planners::node_disjointness_violations(ctx, plan);
+  auto bad = mrpp::planning::plan_violations(ctx, plan);
   ASSERT_EQ(bad.size(), 1u);
   EXPECT_NE(bad[0].find("share node 'M'"), std::string::npos) << bad[0];
   plan.paths = {{m.node_id("P"), m.node_id("M"), m.node_id("X")}, {}};
-  bad = mrpp::planners::node_disjointness_violations(ctx, plan);
+  bad = mrpp::planning::plan_violations(ctx, plan);
   ASSERT_EQ(bad.size(), 1u);
   EXPECT_NE(bad[0].find("held by robot 'r1'"), std::string::npos) << bad[0];
 }
 
 TEST(Pbs, RegistryDeclaresItsParameters) {
-  const auto& info = mrpp::planning::planner_info("pbs");
+  const auto& info = mrpp::planners::planner_info("pbs");
   EXPECT_EQ(info.label, "PBS");
   auto has = [&](const std::string& name) {
     return std::any_of(info.params.begin(), info.params.end(),
@@ -337,15 +339,15 @@ TEST(Pbs, RegistryDeclaresItsParameters) {
   };
   EXPECT_TRUE(has("max_attempts"));
   EXPECT_TRUE(has("search"));
-  EXPECT_EQ(mrpp::planning::make_planner("pbs", {{"max_attempts", "3"}})->name(), "pbs");
-  EXPECT_THROW(mrpp::planning::make_planner("pbs", {{"max_attempts", "0"}}), mrpp::ConfigError);
-  EXPECT_THROW(mrpp::planning::make_planner("pbs", {{"search", "x"}}), mrpp::ConfigError);
+  EXPECT_EQ(mrpp::planners::make_planner("pbs", {{"max_attempts", "3"}})->name(), "pbs");
+  EXPECT_THROW(mrpp::planners::make_planner("pbs", {{"max_attempts", "0"}}), mrpp::ConfigError);
+  EXPECT_THROW(mrpp::planners::make_planner("pbs", {{"search", "x"}}), mrpp::ConfigError);
 }
 
 // Random mid-run states on the default map (robots at distinct nodes, distinct free goals, some
 // on an edge): every plan is safe, whatever the budget.
 TEST(Pbs, RandomStatesGiveSafePlans) {
-  const Map& m = mrpp::map::default_map();
+  const Map& m = *mrpp::map::default_map();
   const auto perms = mrpp::routing::EdgePermissions::all(m);
   const mrpp::routing::RobotProfile profile;
   std::mt19937 rng(7);
@@ -385,7 +387,7 @@ TEST(Pbs, RandomStatesGiveSafePlans) {
       for (int attempts : {1, 4, 16, 64}) {
         PbsPlanner pbs = make_pbs(attempts, search);
         const Plan plan = pbs.plan(ctx);
-        const auto bad = mrpp::planners::node_disjointness_violations(ctx, plan);
+        const auto bad = mrpp::planning::plan_violations(ctx, plan);
         ASSERT_TRUE(bad.empty()) << "trial " << trial << ", " << attempts
                                  << " attempts: " << bad.front();
         EXPECT_LE(pbs.last_stats().attempts, attempts);
@@ -409,7 +411,7 @@ mrpp::sim::SimulationResult run(std::shared_ptr<const Map> m, std::uint64_t seed
 }
 
 std::shared_ptr<const Map> default_map_ptr() {
-  return std::shared_ptr<const Map>(&mrpp::map::default_map(), [](const Map*) {});
+  return mrpp::map::default_map();
 }
 
 std::shared_ptr<const Map> clockhouse() {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "mrpp/map/polytunnel.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/base_planner.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
@@ -442,7 +443,7 @@ struct CorridorRun {
     fleet.add("amy", "a", "e").task_start_time = amy_task_t;
   }
   std::map<std::string, Names> plan(const std::string& planner) {
-    auto p = mrpp::planning::make_planner(planner, {{"deferral", "false"}});
+    auto p = mrpp::planners::make_planner(planner, {{"deferral", "false"}});
     const auto ctx = fleet.context();
     const auto result = p->plan(ctx);
     EXPECT_EQ(result.paths.size(), 2u);
@@ -491,7 +492,7 @@ TEST(PrioritisedPlanner, ARobotAtRestBlocksTheDetour) {
   // after zed takes p b c amy has no way at all and waits; ida is given nothing.
   CorridorRun run(0.0, 0.0);
   run.fleet.add("ida", "g", "");
-  auto p = mrpp::planning::make_planner("pp-shortest-route", {{"deferral", "false"}});
+  auto p = mrpp::planners::make_planner("pp-shortest-route", {{"deferral", "false"}});
   const auto ctx = run.fleet.context();
   const auto result = p->plan(ctx);
   ASSERT_EQ(result.paths.size(), 3u);
@@ -512,7 +513,7 @@ TEST(PrioritisedPlanner, AMovingRobotIsRoutedFromTheEndOfItsEdge) {
   views[1].remaining_time = 3.0;
   views[1].planned_for_task = true;
   const PlanningContext ctx{ctx0.map, ctx0.time, views};
-  auto p = mrpp::planning::make_planner("pp-name", {{"deferral", "false"}});
+  auto p = mrpp::planners::make_planner("pp-name", {{"deferral", "false"}});
   const auto result = p->plan(ctx);
   EXPECT_EQ(run.fleet.path(result.paths[1]), (Names{"b", "c", "e"}));
   EXPECT_EQ(run.fleet.path(result.paths[0]), Names{});

@@ -1,4 +1,4 @@
-// The conformance suite (issue 3, section 6): every registered planner, on every test map, with
+// The conformance suite: every registered planner, on every test map, with
 // several seeds and fleet sizes, must produce traces that the independent validator
 // (tests/support/trace_validator.hpp) accepts, without collisions unless the planner is allowed
 // them, byte-for-byte deterministic for a seed and different for another seed. Planners are
@@ -26,6 +26,7 @@
 
 #include "mrpp/io/map_file.hpp"
 #include "mrpp/map/default_map.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/simulator.hpp"
 #include "support/ascii_map.hpp"
@@ -129,7 +130,7 @@ std::shared_ptr<const Map> scenario_map(const std::string& scenario) {
   auto& m = cache[kind];
   if (!m) {
     if (kind == "default") {
-      m = std::shared_ptr<const Map>(&mrpp::map::default_map(), [](const Map*) {});
+      m = mrpp::map::default_map();
     } else if (kind == "clockhouse") {
       m = file_map("clockhouse_transportation_rowtagged.tmap2");
     } else if (kind == "riseholme") {
@@ -156,7 +157,7 @@ const Scenario& scenario(const std::string& name) {
 
 std::vector<std::string> planner_names() {
   std::vector<std::string> names;
-  for (const auto& p : mrpp::planning::planner_registry()) names.push_back(p.name);
+  for (const auto& p : mrpp::planners::planner_registry()) names.push_back(p.name);
   return names;
 }
 
@@ -167,7 +168,7 @@ std::vector<std::string> scenario_names() {
 }
 
 bool allows_collisions(const std::string& planner) {
-  return planner == "naive" || mrpp::planning::make_planner(planner)->allows_collisions();
+  return planner == "naive" || mrpp::planners::make_planner(planner)->allows_collisions();
 }
 
 struct SimRun {

@@ -59,15 +59,4 @@ std::vector<std::string> trial_commands(const ExperimentSpec& spec,
 /// Throws ConfigError / UnknownNameError.
 void validate_spec(const ExperimentSpec& spec);
 
-/// Lists are at most this long (parse_number_list).
-inline constexpr std::size_t kMaxListedNumbers = 100'000;
-
-/// Parses "5-10", "5,7,9" or "3" (inclusive ranges, comma lists, mixed) into numbers from `min`
-/// to `max`; throws ConfigError naming `what` on anything else, on a number out of that range
-/// and on more than kMaxListedNumbers numbers.
-std::vector<std::int64_t> parse_number_list(
-    const std::string& text, const std::string& what,
-    std::int64_t min = std::numeric_limits<std::int64_t>::min(),
-    std::int64_t max = std::numeric_limits<std::int64_t>::max());
-
 }  // namespace mrpp::experiment

@@ -5,6 +5,8 @@
 // with 24 end-connected rows of 13 nodes (129 m) and a 5-node, 50 m road to the packhouse;
 // docs/polytunnel.md gives every statistic and the trade-off behind them.
 
+#include <memory>
+
 #include "mrpp/map/map.hpp"
 #include "mrpp/map/polytunnel.hpp"
 
@@ -13,7 +15,8 @@ namespace mrpp::map {
 /// The parameters of the default map (PolytunnelParams{}, named "polytunnel_farm").
 PolytunnelParams default_polytunnel_params();
 
-/// The default map, generated on first use and shared read-only (thread-safe, never freed).
-const Map& default_map();
+/// The default map, generated on first use and shared read-only (thread-safe). Every call
+/// returns the same map.
+std::shared_ptr<const Map> default_map();
 
 }  // namespace mrpp::map

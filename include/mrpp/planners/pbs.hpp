@@ -38,6 +38,7 @@
 //  - Spatial deferral (the BasePlanner's deadlock resolution) runs before PBS, as for PP.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,9 @@ struct PbsStats {
 class PbsPlanner final : public planning::BasePlanner {
  public:
   explicit PbsPlanner(PbsParams params = {}, planning::DeferralParams deferral = {});
+  ~PbsPlanner() override;
+  PbsPlanner(PbsPlanner&&) noexcept;
+  PbsPlanner& operator=(PbsPlanner&&) noexcept;
   std::string_view name() const override { return "pbs"; }
   const PbsParams& params() const { return params_; }
   /// Statistics of the most recent planning instance.
@@ -91,68 +95,15 @@ class PbsPlanner final : public planning::BasePlanner {
   void plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) override;
 
  private:
-  struct Candidate {
-    std::uint32_t rules_begin = 0, rules_size = 0;  // into rule_arena_
-    std::uint32_t parent = kNone;                   // candidate index; kNone for the root
-    PbsRule added{};                                // the rule added to the parent's set
-    std::uint32_t table = kNone;                    // route-table slot while needed
-    std::uint32_t pending_children = 0;             // children queued, not yet tested
-    std::uint64_t hash = 0;
-  };
-  struct Entry {  // one robot on one node, in the conflict index
-    RobotId robot;
-    std::uint32_t next;  // next entry on the same node, kNone at the end
-  };
-  static constexpr std::uint32_t kNone = 0xffffffffu;
-
-  void prepare(const planning::PlanningContext& ctx);
-  void order_and_ancestors(const Candidate& c);
-  bool is_ancestor(RobotId a, RobotId of) const;
-  void route_robot(RobotId x, std::vector<std::vector<NodeId>>& table);
-  // Conflicting pairs of `table` under the current order; sets first_conflict_.
-  int find_conflicts(const std::vector<std::vector<NodeId>>& table);
-  bool try_enqueue(std::uint32_t parent, PbsRule added);
-  bool find_rule_set(std::uint32_t begin, std::uint32_t size, std::uint64_t hash,
-                     std::size_t& slot) const;
-  std::uint32_t acquire_table();
-  void release_table(Candidate& c);
+  // The search state and its buffers, reused across instances (src/planners/pbs.cpp): kept out
+  // of this header so that a change to the search recompiles pbs.cpp only.
+  struct Search;
+  friend struct Search;
 
   PbsParams params_;
   PbsStats stats_;
-  // Per instance (buffers reused across instances):
-  std::size_t n_ = 0, words_ = 0;
-  std::vector<char> routable_;         // allowed to route (new or active with a goal to reach)
-  std::vector<std::uint32_t> key_;     // order key: routable first, then name rank
-  std::vector<Candidate> candidates_;  // every rule set queued this instance
-  std::vector<std::uint32_t> open_;    // candidates not tested yet (a queue, or a stack)
-  std::vector<PbsRule> rule_arena_;
-  std::vector<std::uint32_t> rule_index_;  // open-addressing set of candidate indices
-  std::vector<std::vector<std::vector<NodeId>>> tables_;  // route tables, one per slot
-  std::vector<std::uint32_t> free_tables_;
-  // Order and ancestors of the candidate being tested:
-  std::vector<RobotId> order_;
-  std::vector<std::uint32_t> pos_;  // position in order_
-  std::vector<std::uint64_t> anc_;  // n_ x words_ bits: ancestors under the rules
-  std::vector<std::uint32_t> indeg_, child_begin_, child_list_;
-  std::vector<std::uint32_t> heap_;
-  std::vector<char> affected_;
-  std::vector<NodeId> extra_;  // blocked nodes from the ancestors' routes
-  // Conflict index:
-  std::vector<std::uint32_t> node_head_;
-  std::vector<NodeId> touched_;
-  std::vector<Entry> entries_;
-  std::vector<std::uint64_t> pair_bits_;  // n_ x n_ bits, robot ids
-  std::vector<PbsRule> conflicts_;
-  PbsRule first_conflict_{};
-  routing::NodeSet reserved_;
+  std::unique_ptr<Search> search_;
 };
-
-/// Independent safety check of a plan (a debug aid the tests call; plan_core also runs it in
-/// Debug builds): every path of two or more nodes starts at the robot's `at`, no two such paths
-/// share a node, and none contains a node another robot holds. Returns one line per violation,
-/// naming robots and nodes; empty when the plan is safe.
-std::vector<std::string> node_disjointness_violations(const planning::PlanningContext& ctx,
-                                                      const planning::Plan& plan);
 
 planning::PlannerInfo pbs_planner_info();
 

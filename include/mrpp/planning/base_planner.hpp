@@ -113,8 +113,8 @@ class BasePlanner : public Planner {
     std::vector<NodeId> nodes;
   };
   /// The cached empty-map shortest route of robot r from `at`, as an index into its nodes
-  /// (npos: no route). Recomputed when the goal changed or the robot left the route.
-  std::size_t optimal_route_from(const RobotView& r);
+  /// (nullopt: no route). Recomputed when the goal changed or the robot left the route.
+  std::optional<std::size_t> optimal_route_from(const RobotView& r);
   std::vector<OptimalRoute> optimal_;
   std::vector<double> goal_distance_;  // NaN until computed this instance
 

@@ -91,8 +91,9 @@ class Planner {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Parameters and the registry: every planner declares its parameters by name and type, so the
-// CLI and the experiments set every planner the same way.
+// Parameters: every planner declares its parameters by name and type, so the CLI and the
+// experiments set every planner the same way. The registry of planners by name sits above the
+// planners, in mrpp/planners/registry.hpp.
 
 enum class ParamType { kInt, kDouble, kBool, kChoice };
 
@@ -127,13 +128,5 @@ struct PlannerInfo {
   std::vector<ParamSpec> params;
   std::unique_ptr<Planner> (*make)(const ParamValues&) = nullptr;
 };
-
-/// Every registered planner, in the paper's order.
-const std::vector<PlannerInfo>& planner_registry();
-/// The registry entry with that name; throws UnknownNameError listing the known names.
-const PlannerInfo& planner_info(std::string_view name);
-/// A new planner with its parameters checked; throws UnknownNameError / ConfigError.
-std::unique_ptr<Planner> make_planner(std::string_view name,
-                                      const std::map<std::string, std::string>& params = {});
 
 }  // namespace mrpp::planning

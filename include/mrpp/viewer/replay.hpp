@@ -1,5 +1,5 @@
 #pragma once
-// The replay viewer (issue 6): turns a simulation trace (`mrpp-trace/1`, see
+// The replay viewer: turns a simulation trace (`mrpp-trace/1`, see
 // docs/trace-format.md) into one self-contained HTML page that draws the map and plays the run
 // back in a browser. The page needs no network and no build step; see docs/viewer.md.
 

@@ -1,0 +1,23 @@
+#pragma once
+// The planner registry: every planner mrpp offers, by name. It sits above the planners (it
+// lists them), so the planning layer below stays free of any concrete planner.
+
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mrpp/planning/planner.hpp"
+
+namespace mrpp::planners {
+
+/// Every registered planner, in the paper's order.
+const std::vector<planning::PlannerInfo>& planner_registry();
+/// The registry entry with that name; throws UnknownNameError listing the known names.
+const planning::PlannerInfo& planner_info(std::string_view name);
+/// A new planner with its parameters checked; throws UnknownNameError / ConfigError.
+std::unique_ptr<planning::Planner> make_planner(
+    std::string_view name, const std::map<std::string, std::string>& params = {});
+
+}  // namespace mrpp::planners

@@ -1,0 +1,32 @@
+#include "mrpp/planners/registry.hpp"
+
+#include <fmt/format.h>
+
+#include "mrpp/core/error.hpp"
+#include "planners/registered.hpp"
+
+namespace mrpp::planners {
+
+const std::vector<planning::PlannerInfo>& planner_registry() {
+  // Explicit list, in the paper's order: no static-initialisation tricks.
+  static const std::vector<planning::PlannerInfo> registry = registered_planners();
+  return registry;
+}
+
+const planning::PlannerInfo& planner_info(std::string_view name) {
+  for (const planning::PlannerInfo& p : planner_registry()) {
+    if (p.name == name) return p;
+  }
+  std::string known;
+  for (const planning::PlannerInfo& p : planner_registry())
+    known += (known.empty() ? "" : ", ") + p.name;
+  throw UnknownNameError(fmt::format("unknown planner '{}' (known: {})", name, known));
+}
+
+std::unique_ptr<planning::Planner> make_planner(std::string_view name,
+                                                const std::map<std::string, std::string>& params) {
+  const planning::PlannerInfo& info = planner_info(name);
+  return info.make(planning::ParamValues(info.params, params, name));
+}
+
+}  // namespace mrpp::planners
