@@ -19,6 +19,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+include(GNUInstallDirs)
 
 # Warnings are private to our own targets: consumers of mrpp::core do not inherit them.
 add_library(mrpp_warnings INTERFACE)
@@ -43,10 +44,20 @@ add_custom_command(
 file(GLOB_RECURSE MRPP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(mrpp_core ${MRPP_CORE_SOURCES} ${MRPP_VIEWER_EMBED})
 add_library(mrpp::core ALIAS mrpp_core)
-target_include_directories(mrpp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+# The version is written once, in project() above: the CLI, the Python module and consumers of
+# the installed package read it from the generated mrpp/core/version.hpp.
+set(MRPP_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
+configure_file(cmake/version.hpp.in ${MRPP_GENERATED_INCLUDE}/mrpp/core/version.hpp @ONLY)
+set_target_properties(mrpp_core PROPERTIES EXPORT_NAME core)
+target_include_directories(mrpp_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<BUILD_INTERFACE:${MRPP_GENERATED_INCLUDE}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mrpp_core PUBLIC yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
-                                PRIVATE mrpp_warnings mrpp_sanitize)
+# Public headers use nlohmann_json (metrics.hpp holds a json); yaml-cpp and fmt stay inside.
+target_link_libraries(mrpp_core PUBLIC nlohmann_json::nlohmann_json
+                                PRIVATE yaml-cpp fmt::fmt Threads::Threads
+                                        $<BUILD_INTERFACE:mrpp_warnings>
+                                        $<BUILD_INTERFACE:mrpp_sanitize>)
 target_link_options(mrpp_core PUBLIC $<$<BOOL:${MRPP_SANITIZE}>:-fsanitize=address,undefined>)
 target_compile_definitions(mrpp_core PRIVATE MRPP_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 
@@ -76,7 +87,10 @@ endif()
 
 file(GLOB MRPP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/mrpp/*.cpp)
 add_executable(mrpp ${MRPP_APP_SOURCES})
-target_link_libraries(mrpp PRIVATE mrpp::core CLI11::CLI11 mrpp_warnings mrpp_sanitize)
+target_link_libraries(mrpp PRIVATE mrpp::core CLI11::CLI11 fmt::fmt mrpp_warnings mrpp_sanitize)
+
+# `cmake --install`: the library, its headers, the CLI and the package config (docs/cmake.md).
+include(cmake/install.cmake)
 
 if(MRPP_BUILD_TESTS)
   enable_testing()
@@ -90,8 +104,8 @@ if(MRPP_BUILD_TESTS)
       file(GLOB area_sources CONFIGURE_DEPENDS ${area_dir}/test_*.cpp)
       if(area_sources)
         add_executable(test_${area} ${area_sources})
-        target_link_libraries(test_${area} PRIVATE mrpp::core GTest::gtest GTest::gtest_main
-                                                   mrpp_warnings mrpp_sanitize)
+        target_link_libraries(test_${area} PRIVATE mrpp::core fmt::fmt GTest::gtest
+                                                   GTest::gtest_main mrpp_warnings mrpp_sanitize)
         target_include_directories(test_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
         target_compile_definitions(test_${area} PRIVATE
           MRPP_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -102,7 +116,7 @@ if(MRPP_BUILD_TESTS)
     endif()
   endforeach()
 
-  # --- Replay viewer in a real browser (issue 6; owner: viewer) ---------------------------------
+  # --- Replay viewer in a real browser -------------------------------------------------------
   # tests/viewer/browser/run.sh makes a one-hour, 10-robot trace on the Clock House map (with
   # `mrpp simulate`, or a synthetic one while that does not exist), writes its page with
   # `mrpp view` and drives headless Chromium over it (playwright-core, `npm ci` on first run).
@@ -112,6 +126,17 @@ if(MRPP_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/viewer/browser/run.sh
                    $<TARGET_FILE:mrpp> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(viewer_browser PROPERTIES LABELS browser TIMEOUT 900 SKIP_RETURN_CODE 77)
+
+  # A tiny project outside this tree, built against `cmake --install` of this build with
+  # find_package(mrpp CONFIG): the package config, the exported target and the headers work.
+  add_test(NAME install_consumer
+           COMMAND ${CMAKE_COMMAND} -DMRPP_BUILD=${CMAKE_CURRENT_BINARY_DIR}
+                   -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/tests/install
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install-test
+                   -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
+                   -DEXPECTED_VERSION=${PROJECT_VERSION}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.cmake)
+  set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)
   # --- end of replay viewer browser test ---------------------------------------------------------
 endif()
 
@@ -124,7 +149,7 @@ if(MRPP_BUILD_BENCH)
   foreach(src ${MRPP_BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE mrpp::core benchmark::benchmark mrpp_warnings)
+    target_link_libraries(${name} PRIVATE mrpp::core fmt::fmt benchmark::benchmark mrpp_warnings)
     target_compile_definitions(${name} PRIVATE MRPP_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)  # support/
   endforeach()

@@ -53,8 +53,7 @@ set(MRPP_PYTHON_TREE ${CMAKE_BINARY_DIR}/python)
 pybind11_add_module(mrpp_python_core MODULE NO_EXTRAS src/core_module.cpp)
 set_target_properties(mrpp_python_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY
                                                   ${MRPP_PYTHON_TREE}/mrpp)
-target_link_libraries(mrpp_python_core PRIVATE mrpp::core mrpp_warnings)
-target_compile_definitions(mrpp_python_core PRIVATE MRPP_VERSION="${PROJECT_VERSION}")
+target_link_libraries(mrpp_python_core PRIVATE mrpp::core fmt::fmt mrpp_warnings)
 
 # The pure-Python part of the package, copied beside the extension (re-copied when it changes).
 file(GLOB MRPP_PYTHON_PACKAGE_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mrpp/*.py

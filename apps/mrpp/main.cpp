@@ -1,10 +1,12 @@
 // mrpp: multi-robot route planning on farm topological maps.
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "commands.hpp"
 #include "mrpp/core/error.hpp"
 #include "mrpp/core/text.hpp"
+#include "mrpp/core/version.hpp"
 #include "mrpp/io/files.hpp"
 
 namespace {
@@ -20,7 +22,7 @@ int run(int argc, char** argv) {
   mrpp::files::install_signal_cleanup();
   CLI::App app{"mrpp: multi-robot route planning on the topological maps of farms"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "mrpp 0.1.0");
+  app.set_version_flag("--version", std::string("mrpp ") + mrpp::kVersion);
   mrpp::cli::add_map_command(app);
   mrpp::cli::add_route_command(app);
   mrpp::cli::add_simulate_command(app);

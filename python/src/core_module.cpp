@@ -25,6 +25,7 @@
 
 #include "mrpp/core/error.hpp"
 #include "mrpp/core/number_list.hpp"
+#include "mrpp/core/version.hpp"
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/experiment/trials.hpp"
 #include "mrpp/io/files.hpp"
@@ -364,7 +365,7 @@ PYBIND11_MODULE(_core, m) {
   using namespace mrpp::python;
   namespace mp = mrpp::python;
   m.doc() = "The C++ core of the mrpp package: use `import mrpp`, not this module.";
-  m.attr("__version__") = MRPP_VERSION;
+  m.attr("__version__") = mrpp::kVersion;
 
   // mirror include/mrpp/core/error.hpp. Translators are tried newest first, so the subclasses
   // are registered after their base.
