@@ -147,90 +147,87 @@ TEST(MapStructure, CorridorsAreTheMaximalChainsOfLowDegreeNodes) {
   }
   int corridors = 0, cycles = 0, dead_ends = 0;
   for (std::size_t round = 0; round < maps.size(); ++round) {
-    {
-      const Map& m = maps[round];
-      const auto adj = undirected(m);
-      std::vector<char> chain(m.node_count(), 0);
-      for (NodeId v = 0; v < m.node_count(); ++v)
-        chain[v] = adj[v].size() == 1 || adj[v].size() == 2;
+    const Map& m = maps[round];
+    const auto adj = undirected(m);
+    std::vector<char> chain(m.node_count(), 0);
+    for (NodeId v = 0; v < m.node_count(); ++v) chain[v] = adj[v].size() == 1 || adj[v].size() == 2;
 
-      // Brute force: the chains are the components of the graph the chain nodes induce.
-      std::vector<std::set<NodeId>> expected;
-      std::vector<char> seen(m.node_count(), 0);
-      for (NodeId s = 0; s < m.node_count(); ++s) {
-        if (!chain[s] || seen[s]) continue;
-        std::set<NodeId> part{s};
-        std::vector<NodeId> todo{s};
-        seen[s] = 1;
-        while (!todo.empty()) {
-          const NodeId u = todo.back();
-          todo.pop_back();
-          for (NodeId v : adj[u]) {
-            if (chain[v] && !seen[v]) {
-              seen[v] = 1;
-              part.insert(v);
-              todo.push_back(v);
-            }
+    // Brute force: the chains are the components of the graph the chain nodes induce.
+    std::vector<std::set<NodeId>> expected;
+    std::vector<char> seen(m.node_count(), 0);
+    for (NodeId s = 0; s < m.node_count(); ++s) {
+      if (!chain[s] || seen[s]) continue;
+      std::set<NodeId> part{s};
+      std::vector<NodeId> todo{s};
+      seen[s] = 1;
+      while (!todo.empty()) {
+        const NodeId u = todo.back();
+        todo.pop_back();
+        for (NodeId v : adj[u]) {
+          if (chain[v] && !seen[v]) {
+            seen[v] = 1;
+            part.insert(v);
+            todo.push_back(v);
           }
         }
-        expected.push_back(part);
       }
-      std::vector<std::set<NodeId>> got;
-      for (const auto& c : m.corridors()) got.emplace_back(c.nodes.begin(), c.nodes.end());
-      std::sort(expected.begin(), expected.end());
-      std::sort(got.begin(), got.end());
-      ASSERT_EQ(got, expected) << "map " << round;
-
-      for (const auto& c : m.corridors()) {
-        ++corridors;
-        ASSERT_EQ(std::set<NodeId>(c.nodes.begin(), c.nodes.end()).size(), c.nodes.size());
-        // In chain order: each node next to the one before.
-        double length = 0.0;
-        for (std::size_t i = 1; i < c.nodes.size(); ++i) {
-          ASSERT_TRUE(adj[c.nodes[i - 1]].count(c.nodes[i]));
-          length += hop(m, c.nodes[i - 1], c.nodes[i]);
-        }
-        const NodeId first = c.nodes.front(), last = c.nodes.back();
-        // A closed loop of chain nodes: every node has two chain neighbours.
-        const bool loop = c.nodes.size() > 2 && adj[first].count(last) &&
-                          std::all_of(c.nodes.begin(), c.nodes.end(),
-                                      [&](NodeId v) { return adj[v].size() == 2; });
-        if (loop) {
-          ++cycles;
-          EXPECT_EQ(c.end_a, first);
-          EXPECT_EQ(c.end_b, first);
-          length += hop(m, last, first);
-        } else {
-          // Each end is bounded by its neighbour outside the chain, or by itself (dead end).
-          auto check_end = [&](NodeId end, NodeId bound) {
-            std::vector<NodeId> outside;
-            for (NodeId w : adj[end]) {
-              if (!chain[w]) outside.push_back(w);
-            }
-            if (bound == end) {
-              if (c.nodes.size() > 1) {
-                EXPECT_TRUE(outside.empty());
-              }
-              ++dead_ends;
-            } else {
-              EXPECT_FALSE(chain[bound]);
-              EXPECT_TRUE(adj[end].count(bound));
-              length += hop(m, end, bound);
-            }
-          };
-          check_end(first, c.end_a);
-          check_end(last, c.end_b);
-          if (c.nodes.size() == 1 && c.end_a == c.end_b) {
-            EXPECT_EQ(c.end_a, first);  // a lone node can be bounded by one node only at itself
-          }
-        }
-        EXPECT_NEAR(c.length, length, 1e-9 * std::max(1.0, length)) << "map " << round;
-      }
-      // Every chain node lies in exactly one corridor.
-      std::size_t listed = 0;
-      for (const auto& c : m.corridors()) listed += c.nodes.size();
-      EXPECT_EQ(listed, static_cast<std::size_t>(std::count(chain.begin(), chain.end(), 1)));
+      expected.push_back(part);
     }
+    std::vector<std::set<NodeId>> got;
+    for (const auto& c : m.corridors()) got.emplace_back(c.nodes.begin(), c.nodes.end());
+    std::sort(expected.begin(), expected.end());
+    std::sort(got.begin(), got.end());
+    ASSERT_EQ(got, expected) << "map " << round;
+
+    for (const auto& c : m.corridors()) {
+      ++corridors;
+      ASSERT_EQ(std::set<NodeId>(c.nodes.begin(), c.nodes.end()).size(), c.nodes.size());
+      // In chain order: each node next to the one before.
+      double length = 0.0;
+      for (std::size_t i = 1; i < c.nodes.size(); ++i) {
+        ASSERT_TRUE(adj[c.nodes[i - 1]].count(c.nodes[i]));
+        length += hop(m, c.nodes[i - 1], c.nodes[i]);
+      }
+      const NodeId first = c.nodes.front(), last = c.nodes.back();
+      // A closed loop of chain nodes: every node has two chain neighbours.
+      const bool loop =
+          c.nodes.size() > 2 && adj[first].count(last) &&
+          std::all_of(c.nodes.begin(), c.nodes.end(), [&](NodeId v) { return adj[v].size() == 2; });
+      if (loop) {
+        ++cycles;
+        EXPECT_EQ(c.end_a, first);
+        EXPECT_EQ(c.end_b, first);
+        length += hop(m, last, first);
+      } else {
+        // Each end is bounded by its neighbour outside the chain, or by itself (dead end).
+        auto check_end = [&](NodeId end, NodeId bound) {
+          std::vector<NodeId> outside;
+          for (NodeId w : adj[end]) {
+            if (!chain[w]) outside.push_back(w);
+          }
+          if (bound == end) {
+            if (c.nodes.size() > 1) {
+              EXPECT_TRUE(outside.empty());
+            }
+            ++dead_ends;
+          } else {
+            EXPECT_FALSE(chain[bound]);
+            EXPECT_TRUE(adj[end].count(bound));
+            length += hop(m, end, bound);
+          }
+        };
+        check_end(first, c.end_a);
+        check_end(last, c.end_b);
+        if (c.nodes.size() == 1 && c.end_a == c.end_b) {
+          EXPECT_EQ(c.end_a, first);  // a lone node can be bounded by one node only at itself
+        }
+      }
+      EXPECT_NEAR(c.length, length, 1e-9 * std::max(1.0, length)) << "map " << round;
+    }
+    // Every chain node lies in exactly one corridor.
+    std::size_t listed = 0;
+    for (const auto& c : m.corridors()) listed += c.nodes.size();
+    EXPECT_EQ(listed, static_cast<std::size_t>(std::count(chain.begin(), chain.end(), 1)));
   }
   EXPECT_GT(corridors, 500);
   EXPECT_GT(dead_ends, 100);
