@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs, from Debian's packages and only when missing, everything mrpp needs to build, test,
-# draw figures, run the browser test and fuzz the loaders (clang-14 and its libFuzzer runtime).
+# draw figures, run the browser test, fuzz the loaders (clang-14 and its libFuzzer runtime) and
+# lint (clang-tidy-14, scripts/lint.sh).
 # Run as root on Debian 12. Safe to run again.
 # The Python module needs pybind11-dev and python3-dev; its tests also use python3-pytest and
 # python3-pandas (the module itself never needs pandas).
@@ -13,7 +14,7 @@ packages=(
   python3 python3-matplotlib python3-yaml
   pybind11-dev python3-dev python3-pytest python3-pandas
   parallel chromium
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev clang-tidy-14
 )
 # Node.js and npm drive the browser test; keep a Node that is already installed.
 command -v node >/dev/null 2>&1 || packages+=(nodejs)

@@ -57,8 +57,8 @@ Landmarks::Landmarks(const Map& m, std::size_t count) {
     dijkstra(m, next, true, from);
     dijkstra(m, next, false, to);
     for (NodeId v = 0; v < n; ++v) {
-      table_[v * 2 * count_ + 2 * l] = from[v];
-      table_[v * 2 * count_ + 2 * l + 1] = to[v];
+      table_[std::size_t{v} * 2 * count_ + 2 * l] = from[v];
+      table_[std::size_t{v} * 2 * count_ + 2 * l + 1] = to[v];
       nearest[v] = std::min(nearest[v], from[v]);
     }
     double far = -1.0;

@@ -12,7 +12,10 @@ ParamValues::ParamValues(std::span<const ParamSpec> specs,
                          const std::map<std::string, std::string>& given,
                          std::string_view planner) {
   for (const ParamSpec& s : specs) values_[s.name] = s.default_value;
-  for (const auto& [name, value] : given) {
+  for (const auto& given_param : given) {
+    // Named references, not a structured binding: clang 14 (clang-tidy) cannot capture one.
+    const std::string& name = given_param.first;
+    const std::string& value = given_param.second;
     auto spec =
         std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == name; });
     if (spec == specs.end()) {

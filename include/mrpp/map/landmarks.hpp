@@ -28,12 +28,12 @@ class Landmarks {
 
   /// Per node: for each landmark, d(L -> v) then d(v -> L); infinity where unreachable.
   std::span<const double> row(NodeId v) const {
-    return {table_.data() + v * 2 * count_, 2 * count_};
+    return {table_.data() + std::size_t{v} * 2 * count_, 2 * count_};
   }
 
   /// The lower bound on the distance v -> goal (metres), given goal's row.
   double lower_bound(NodeId v, std::span<const double> goal_row) const {
-    const double* a = table_.data() + v * 2 * count_;
+    const double* a = table_.data() + std::size_t{v} * 2 * count_;
     double best = 0.0;
     for (std::size_t l = 0; l < 2 * count_; l += 2) {
       // d(L,goal) - d(L,v) and d(v,L) - d(goal,L); an infinite side gives no bound (NaN or
