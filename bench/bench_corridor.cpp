@@ -19,6 +19,7 @@
 
 #include "mid_run_state.hpp"
 #include "mrpp/io/map_file.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/fleet.hpp"
 #include "mrpp/sim/simulator.hpp"
@@ -37,11 +38,11 @@ void run(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots, u
          Cache cache) {
   const mrpp::bench::MidRunState s(m, robots, seed);
   const auto ctx = s.ctx();
-  auto planner = mrpp::planning::make_planner("corridor");
+  auto planner = mrpp::planners::make_planner("corridor");
   mrpp::planning::Plan last = planner->plan(ctx);
   for (auto _ : state) {
     if (cache == Cache::kCold) planner->reset();
-    if (cache == Cache::kFresh) planner = mrpp::planning::make_planner("corridor");
+    if (cache == Cache::kFresh) planner = mrpp::planners::make_planner("corridor");
     last = planner->plan(ctx);
     benchmark::DoNotOptimize(last);
   }

@@ -32,6 +32,7 @@
 #include "mrpp/io/tmap2.hpp"
 #include "mrpp/map/default_map.hpp"
 #include "mrpp/metrics/metrics.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/base_planner.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/fleet.hpp"
@@ -48,7 +49,7 @@ const mrpp::map::Map& clock_house() {
 void cold(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots) {
   const mrpp::bench::MidRunState s(m, robots, 2);
   const auto ctx = s.ctx();
-  auto planner = mrpp::planning::make_planner("fragment-space-time");
+  auto planner = mrpp::planners::make_planner("fragment-space-time");
   mrpp::planning::Plan last;
   for (auto _ : state) {
     planner->reset();

@@ -156,7 +156,7 @@ bool BasePlanner::allow_routing(const RobotView& r) const {
   return r.at < n && r.goal < n;
 }
 
-std::size_t BasePlanner::State::optimal_route_from(const RobotView& r) {
+std::optional<std::size_t> BasePlanner::State::optimal_route_from(const RobotView& r) {
   if (optimal.size() != ctx->robots.size()) optimal.assign(ctx->robots.size(), {});
   OptimalRoute& o = optimal[r.id];
   if (o.goal == r.goal) {
@@ -177,7 +177,7 @@ std::size_t BasePlanner::State::optimal_route_from(const RobotView& r) {
     for (EdgeId e : o.edges) o.steps.push_back(m.edge(e).length);
     return 0;
   }
-  return std::string::npos;
+  return std::nullopt;
 }
 
 double BasePlanner::State::optimal_length_from(RobotId r, std::size_t from) const {
@@ -188,17 +188,18 @@ double BasePlanner::State::optimal_length_from(RobotId r, std::size_t from) cons
 
 std::span<const NodeId> BasePlanner::empty_map_route(const RobotView& r) {
   if (r.goal == kNoNode || r.goal == r.at) return {};
-  const std::size_t from = s_->optimal_route_from(r);
-  if (from == std::string::npos) return {};
-  return std::span<const NodeId>(s_->optimal[r.id].nodes).subspan(from);
+  const std::optional<std::size_t> from = s_->optimal_route_from(r);
+  if (!from) return {};
+  return std::span<const NodeId>(s_->optimal[r.id].nodes).subspan(*from);
 }
 
 std::optional<routing::Route> BasePlanner::route_for_active(const RobotView& r,
                                                             const routing::NodeSet* blocked) {
   State& s = *s_;
   if (!allow_routing(r)) return std::nullopt;
-  const std::size_t from = s.optimal_route_from(r);
-  if (from == std::string::npos) return std::nullopt;  // unreachable even on the empty map
+  const std::optional<std::size_t> found = s.optimal_route_from(r);
+  if (!found) return std::nullopt;  // unreachable even on the empty map
+  const std::size_t from = *found;
   const State::OptimalRoute& opt = s.optimal[r.id];
   bool clear = true;
   if (blocked) {
@@ -460,8 +461,8 @@ double BasePlanner::distance_to_goal(const RobotView& r) {
   if (std::isnan(d)) {
     d = std::numeric_limits<double>::infinity();
     if (r.goal != kNoNode) {
-      const std::size_t from = s.optimal_route_from(r);
-      if (from != std::string::npos) d = s.optimal_length_from(r.id, from) + r.remaining_length;
+      if (const std::optional<std::size_t> from = s.optimal_route_from(r))
+        d = s.optimal_length_from(r.id, *from) + r.remaining_length;
     }
   }
   return d;

@@ -44,8 +44,8 @@ struct BasePlanner::State {
     std::vector<double> steps;  // steps[i]: length of edges[i]
   };
   /// The cached empty-map shortest route of robot r from `at`, as an index into its nodes
-  /// (npos: no route). Recomputed when the goal changed or the robot left the route.
-  std::size_t optimal_route_from(const RobotView& r);
+  /// (nullopt: no route). Recomputed when the goal changed or the robot left the route.
+  std::optional<std::size_t> optimal_route_from(const RobotView& r);
   /// Its length from index `from` to the goal, summed in route order.
   double optimal_length_from(RobotId r, std::size_t from) const;
   std::vector<OptimalRoute> optimal;

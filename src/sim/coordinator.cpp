@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "mrpp/core/error.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/routing/connectivity.hpp"
 #include "sim/trace_writer.hpp"
 
@@ -33,7 +34,7 @@ Coordinator::Coordinator(std::shared_ptr<const map::Map> map, std::vector<RobotS
   if (fleet_.size() > m.node_count())
     throw ConfigError(fmt::format("{} robots do not fit map '{}' with {} nodes", fleet_.size(),
                                   m.name(), m.node_count()));
-  planner_ = planning::make_planner(planner, params);
+  planner_ = planners::make_planner(planner, params);
 
   class_of_.resize(fleet_.size());
   for (std::size_t i = 0; i < fleet_.size(); ++i) {

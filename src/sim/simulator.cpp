@@ -9,6 +9,7 @@
 
 #include "mrpp/core/error.hpp"
 #include "mrpp/metrics/liveness.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/connectivity.hpp"
 #include "mrpp/routing/route_search.hpp"

@@ -25,6 +25,7 @@
 
 #include "mrpp/map/map.hpp"
 #include "mrpp/planners/corridor.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
 #include "support/ascii_map.hpp"

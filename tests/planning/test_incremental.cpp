@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mrpp/map/polytunnel.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/base_planner.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
@@ -95,7 +96,7 @@ mrpp::map::Map farm(mrpp::map::RowEnds ends, std::size_t lanes) {
 }
 
 std::unique_ptr<mrpp::planning::BasePlanner> make(const std::string& name, bool incremental) {
-  std::unique_ptr<mrpp::planning::Planner> p = mrpp::planning::make_planner(name);
+  std::unique_ptr<mrpp::planning::Planner> p = mrpp::planners::make_planner(name);
   auto* base = dynamic_cast<mrpp::planning::BasePlanner*>(p.get());
   if (!base) return nullptr;
   p.release();
@@ -107,7 +108,7 @@ TEST(IncrementalReplanning, SamePlansAsSearchingEveryTimeForEveryPlanner) {
   const std::vector<mrpp::map::Map> farms = {farm(mrpp::map::RowEnds::kOpen, 2),
                                              farm(mrpp::map::RowEnds::kDeadEnd, 1),
                                              farm(mrpp::map::RowEnds::kOpen, 1)};
-  for (const auto& info : mrpp::planning::planner_registry()) {
+  for (const auto& info : mrpp::planners::planner_registry()) {
     std::size_t repeated = 0, instances = 0;
     for (std::size_t f = 0; f < farms.size(); ++f) {
       for (unsigned seed = 1; seed <= 3; ++seed) {

@@ -18,6 +18,7 @@
 
 #include "mrpp/io/map_file.hpp"
 #include "mrpp/map/default_map.hpp"
+#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/simulator.hpp"
 #include "support/ascii_map.hpp"
@@ -81,8 +82,8 @@ NoisyRun simulate(const std::string& planner, std::shared_ptr<const Map> map, in
 
 std::vector<std::string> planners_but_naive() {
   std::vector<std::string> out;
-  for (const auto& p : mrpp::planning::planner_registry()) {
-    if (!mrpp::planning::make_planner(p.name)->allows_collisions()) out.push_back(p.name);
+  for (const auto& p : mrpp::planners::planner_registry()) {
+    if (!mrpp::planners::make_planner(p.name)->allows_collisions()) out.push_back(p.name);
   }
   return out;
 }

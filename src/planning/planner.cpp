@@ -1,12 +1,10 @@
+#include "mrpp/planning/planner.hpp"
+
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 
 #include "mrpp/core/error.hpp"
-#include "mrpp/planners/naive.hpp"
-#include "mrpp/planners/prioritised.hpp"
-#include "mrpp/planning/planner.hpp"
-#include "planners/registered.hpp"
 
 namespace mrpp::planning {
 
@@ -14,7 +12,10 @@ ParamValues::ParamValues(std::span<const ParamSpec> specs,
                          const std::map<std::string, std::string>& given,
                          std::string_view planner) {
   for (const ParamSpec& s : specs) values_[s.name] = s.default_value;
-  for (const auto& [name, value] : given) {
+  for (const auto& given_param : given) {
+    // Named references, not a structured binding: clang 14 (clang-tidy) cannot capture one.
+    const std::string& name = given_param.first;
+    const std::string& value = given_param.second;
     auto spec =
         std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == name; });
     if (spec == specs.end()) {
@@ -76,27 +77,6 @@ bool ParamValues::get_bool(const std::string& name) const {
 }
 const std::string& ParamValues::get_choice(const std::string& name) const {
   return raw(name);
-}
-
-const std::vector<PlannerInfo>& planner_registry() {
-  // Explicit list, in the paper's order: no static-initialisation tricks.
-  static const std::vector<PlannerInfo> registry = planners::registered_planners();
-  return registry;
-}
-
-const PlannerInfo& planner_info(std::string_view name) {
-  for (const PlannerInfo& p : planner_registry()) {
-    if (p.name == name) return p;
-  }
-  std::string known;
-  for (const PlannerInfo& p : planner_registry()) known += (known.empty() ? "" : ", ") + p.name;
-  throw UnknownNameError(fmt::format("unknown planner '{}' (known: {})", name, known));
-}
-
-std::unique_ptr<Planner> make_planner(std::string_view name,
-                                      const std::map<std::string, std::string>& params) {
-  const PlannerInfo& info = planner_info(name);
-  return info.make(ParamValues(info.params, params, name));
 }
 
 }  // namespace mrpp::planning
