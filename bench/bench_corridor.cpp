@@ -62,13 +62,13 @@ void BM_corridor_clockhouse_10_robots_fresh(benchmark::State& state) {
   run(state, clockhouse(), 10, 1, Cache::kFresh);
 }
 void BM_corridor_farm_10k_200_robots_warm(benchmark::State& state) {
-  run(state, mrpp::bench::farm_10k(), 200, 2, Cache::kWarm);
+  run(state, *mrpp::bench::farm_10k(), 200, 2, Cache::kWarm);
 }
 void BM_corridor_farm_10k_200_robots_cold(benchmark::State& state) {
-  run(state, mrpp::bench::farm_10k(), 200, 2, Cache::kCold);
+  run(state, *mrpp::bench::farm_10k(), 200, 2, Cache::kCold);
 }
 void BM_corridor_farm_10k_200_robots_fresh(benchmark::State& state) {
-  run(state, mrpp::bench::farm_10k(), 200, 2, Cache::kFresh);
+  run(state, *mrpp::bench::farm_10k(), 200, 2, Cache::kFresh);
 }
 
 void in_run(benchmark::State& state, std::shared_ptr<const mrpp::map::Map> map, std::size_t n,
@@ -95,10 +95,7 @@ void BM_corridor_clockhouse_10_robots_in_run(benchmark::State& state) {
          10, 3600.0);
 }
 void BM_corridor_farm_10k_200_robots_in_run(benchmark::State& state) {
-  in_run(
-      state,
-      std::shared_ptr<const mrpp::map::Map>(&mrpp::bench::farm_10k(), [](const mrpp::map::Map*) {}),
-      200, 180.0);
+  in_run(state, mrpp::bench::farm_10k(), 200, 180.0);
 }
 
 BENCHMARK(BM_corridor_clockhouse_10_robots_warm)->Unit(benchmark::kMicrosecond);

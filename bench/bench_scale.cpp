@@ -40,13 +40,15 @@
 
 namespace {
 
-const mrpp::map::Map& clock_house() {
-  static const mrpp::map::Map m = mrpp::io::read_tmap2(
-      std::filesystem::path(MRPP_DATA_DIR) / "maps" / "clockhouse_transportation_rowtagged.tmap2");
+std::shared_ptr<const mrpp::map::Map> clock_house() {
+  static const auto m = std::make_shared<const mrpp::map::Map>(mrpp::io::read_tmap2(
+      std::filesystem::path(MRPP_DATA_DIR) / "maps" / "clockhouse_transportation_rowtagged.tmap2"));
   return m;
 }
 
-void cold(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots) {
+void cold(benchmark::State& state, const std::shared_ptr<const mrpp::map::Map>& map,
+          std::size_t robots) {
+  const mrpp::map::Map& m = *map;
   const mrpp::bench::MidRunState s(m, robots, 2);
   const auto ctx = s.ctx();
   auto planner = mrpp::planners::make_planner("fragment-space-time");
@@ -60,9 +62,10 @@ void cold(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots) 
   state.counters["robots"] = static_cast<double>(robots);
 }
 
-void in_run(benchmark::State& state, const mrpp::map::Map& m, int robots, double sim_s) {
+void in_run(benchmark::State& state, std::shared_ptr<const mrpp::map::Map> map, int robots,
+            double sim_s) {
   mrpp::sim::SimulationConfig cfg;
-  cfg.map = std::shared_ptr<const mrpp::map::Map>(&m, [](const mrpp::map::Map*) {});
+  cfg.map = std::move(map);
   cfg.fleet = mrpp::sim::uniform_fleet(robots, 0.8);
   cfg.planner = "fragment-space-time";
   cfg.duration = sim_s;
@@ -79,7 +82,7 @@ void in_run(benchmark::State& state, const mrpp::map::Map& m, int robots, double
     mrpp::planning::BasePlanner::record_cpu_times(nullptr);
     benchmark::DoNotOptimize(last);
   }
-  state.counters["nodes"] = static_cast<double>(m.node_count());
+  state.counters["nodes"] = static_cast<double>(cfg.map->node_count());
   state.counters["robots"] = robots;
   state.counters["plan_calls"] = last.metrics.plan_calls;
   state.counters["cpu_us_p50"] = mrpp::metrics::percentile(cpu_us, 50);

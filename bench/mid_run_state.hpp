@@ -89,8 +89,8 @@ namespace mrpp::bench {
 
 /// The scale ladder's largest farm: 50 tunnels x 20 rows x 46 nodes (460 m rows), two-lane
 /// headlands, 50,006 nodes. Built once.
-inline const mrpp::map::Map& farm_50k() {
-  static const mrpp::map::Map m = [] {
+inline std::shared_ptr<const mrpp::map::Map> farm_50k() {
+  static const auto m = std::make_shared<const mrpp::map::Map>([] {
     mrpp::map::PolytunnelParams p;
     p.name = "farm_50k";
     p.tunnels = 50;
@@ -98,7 +98,7 @@ inline const mrpp::map::Map& farm_50k() {
     p.nodes_per_row = 46;
     p.row_length = 460.0;
     return mrpp::map::generate_polytunnel(p);
-  }();
+  }());
   return m;
 }
 

@@ -96,8 +96,6 @@ PbsPlanner::PbsPlanner(PbsParams params, planning::DeferralParams deferral)
 }
 
 PbsPlanner::~PbsPlanner() = default;
-PbsPlanner::PbsPlanner(PbsPlanner&&) noexcept = default;
-PbsPlanner& PbsPlanner::operator=(PbsPlanner&&) noexcept = default;
 
 void PbsPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) {
   search_->run(*this, ctx, plan);

@@ -84,8 +84,6 @@ class PbsPlanner final : public planning::BasePlanner {
  public:
   explicit PbsPlanner(PbsParams params = {}, planning::DeferralParams deferral = {});
   ~PbsPlanner() override;
-  PbsPlanner(PbsPlanner&&) noexcept;
-  PbsPlanner& operator=(PbsPlanner&&) noexcept;
   std::string_view name() const override { return "pbs"; }
   const PbsParams& params() const { return params_; }
   /// Statistics of the most recent planning instance.
