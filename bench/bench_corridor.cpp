@@ -26,10 +26,13 @@
 
 namespace {
 
-const mrpp::map::Map& clockhouse() {
-  static const mrpp::map::Map m = mrpp::io::read_map(std::filesystem::path(MRPP_DATA_DIR) / "maps" /
-                                                     "clockhouse_transportation_rowtagged.tmap2");
+std::shared_ptr<const mrpp::map::Map> clockhouse_map() {
+  static const auto m = std::make_shared<const mrpp::map::Map>(mrpp::io::read_map(
+      std::filesystem::path(MRPP_DATA_DIR) / "maps" / "clockhouse_transportation_rowtagged.tmap2"));
   return m;
+}
+const mrpp::map::Map& clockhouse() {
+  return *clockhouse_map();
 }
 
 enum class Cache { kWarm, kCold, kFresh };
@@ -91,8 +94,7 @@ void in_run(benchmark::State& state, std::shared_ptr<const mrpp::map::Map> map, 
 }
 
 void BM_corridor_clockhouse_10_robots_in_run(benchmark::State& state) {
-  in_run(state, std::shared_ptr<const mrpp::map::Map>(&clockhouse(), [](const mrpp::map::Map*) {}),
-         10, 3600.0);
+  in_run(state, clockhouse_map(), 10, 3600.0);
 }
 void BM_corridor_farm_10k_200_robots_in_run(benchmark::State& state) {
   in_run(state, mrpp::bench::farm_10k(), 200, 180.0);

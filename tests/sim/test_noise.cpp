@@ -30,7 +30,7 @@ using mrpp::map::Map;
 using mrpp::sim::NoiseConfig;
 
 std::shared_ptr<const Map> default_map() {
-  return std::shared_ptr<const Map>(&mrpp::map::default_map(), [](const Map*) {});
+  return mrpp::map::default_map();
 }
 
 std::shared_ptr<const Map> clockhouse() {

@@ -32,8 +32,7 @@ std::string error_of(const std::string& trace) {
 
 TEST(ReplayNoise, ASimulatedNoisyRunRendersWithItsNoiseEvents) {
   mrpp::sim::SimulationConfig c;
-  c.map = std::shared_ptr<const mrpp::map::Map>(&mrpp::map::default_map(),
-                                                [](const mrpp::map::Map*) {});
+  c.map = mrpp::map::default_map();
   c.fleet = mrpp::sim::uniform_fleet(6, 0.8);
   c.duration = 900.0;
   c.noise.delay_p = 0.1;
