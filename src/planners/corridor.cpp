@@ -6,7 +6,24 @@ namespace mrpp::planners {
 
 void CorridorPlanner::build_claim(const planning::RobotView& r, std::vector<NodeId>& claim) {
   claim.clear();
-  const std::span<const NodeId> route = empty_map_route(r);
+  std::span<const NodeId> route = empty_map_route(r);
+  // A robot standing with no goal on the way (broken down, or in service at its last goal) may
+  // stand there long: the claim goes round it where the map allows.
+  const auto parked = [&](NodeId n) {
+    const RobotId h = holder(n);
+    if (h == kNoRobot || h == r.id) return false;
+    const planning::RobotView& o = ctx().robots[h];
+    return !o.moving() && o.goal == kNoNode;
+  };
+  std::optional<routing::Route> detour;
+  if (route.size() > 1 && std::any_of(route.begin() + 1, route.end(), parked)) {
+    if (parked_.capacity() != map().node_count()) parked_.resize(map().node_count());
+    parked_.clear();
+    for (const planning::RobotView& o : ctx().robots)
+      if (o.id != r.id && !o.moving() && o.goal == kNoNode) parked_.insert(o.at);
+    detour = route_for_active(r, &parked_);
+    if (detour && detour->nodes.size() > 1) route = detour->nodes;
+  }
   if (route.empty()) {
     claim.push_back(r.at);
     route_len_[r.id] = 1;

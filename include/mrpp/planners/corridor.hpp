@@ -41,6 +41,8 @@
 #include <vector>
 
 #include "mrpp/planning/base_planner.hpp"
+#include "mrpp/routing/node_set.hpp"
+#include "mrpp/routing/route_search.hpp"
 
 namespace mrpp::planners {
 
@@ -179,6 +181,7 @@ class CorridorPlanner final : public planning::BasePlanner {
   std::vector<std::vector<NodeId>> claims_;
   std::vector<std::size_t> route_len_;  // per robot: how much of its claim is its route
   std::vector<NodeId> path_;
+  routing::NodeSet parked_;  // nodes of robots standing with no goal (broken down, in service)
   std::vector<std::pair<int, int>> new_grants_;  // (corridor, direction) met along the path
   std::vector<std::size_t> grants_needed_;       // per path node: new grants needed up to it
   std::size_t sized_robots_ = 0;
