@@ -137,7 +137,9 @@ void Simulation::validate_and_place() {
     live.push_back({&classes()[r.profile_class].permissions, r.spec->profile.speed});
   live_ = std::make_unique<metrics::LivenessTracker>(m_, std::move(live));
 
-  for (const auto& [name, when] : cfg_.noise.fail_at) {
+  for (const auto& failure : cfg_.noise.fail_at) {
+    const std::string& name = failure.first;  // not a structured binding: lambdas capture it
+    const double when = failure.second;
     const auto it = std::find_if(cfg_.fleet.begin(), cfg_.fleet.end(),
                                  [&](const RobotSpec& f) { return f.name == name; });
     if (it == cfg_.fleet.end())
