@@ -135,10 +135,10 @@ std::vector<std::pair<EdgeId, EdgeId>> find_crossing_segments(const Map& m,
         if (!segments_cross(p1.x, p1.y, p2.x, p2.y, q1.x, q1.y, q2.x, q2.y)) continue;
         out.emplace_back(std::min(a, b), std::max(a, b));
         if (out.size() > pair_budget) {
-          throw CrossingLimitError(fmt::format(
-              "more than {} pairs of edges cross (at most {} per edge on average are "
-              "allowed); is this several maps stacked on one another?",
-              pair_budget, kCrossingPairsPerSegment));
+          throw CrossingLimitError(
+              fmt::format("more than {} pairs of edges cross (at most {} per edge on average are "
+                          "allowed); is this several maps stacked on one another?",
+                          pair_budget, kCrossingPairsPerSegment));
         }
       }
     }

@@ -276,7 +276,7 @@ class Checker {
     std::vector<double> to_goal;       // per node: shortest path length to the goal
     std::vector<std::size_t> pending;  // deadlocks waiting for this robot to progress
     std::vector<int> fragment;         // the last one listed
-    double busy_until = -1.0;  // dwelling or broken until then (infinity: broken for good)
+    double busy_until = -1.0;          // dwelling or broken until then (infinity: broken for good)
     bool broken = false;
     bool moving() const { return edge >= 0; }
   };
