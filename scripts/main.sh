@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the main job: the paper's evaluation (Section IV) on the embedded
-# default farm: all eight planners (the paper's seven and the Corridor Planner), fleets of 5 to 10 robots, one simulated hour, seeds 1-3.
+# default farm: all eight planners (the paper's seven and the Corridor Planner), fleets of 5 to
+# 10 robots, one simulated hour, seeds 1-3.
 # Prints Table II and writes out/experiment/{trials.csv,summary.md,summary.json,fig_*.png,svg}.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
