@@ -18,6 +18,7 @@
 #include "mrpp/core/text.hpp"
 #include "mrpp/experiment/aggregate.hpp"
 #include "mrpp/experiment/noise_table.hpp"
+#include "mrpp/experiment/planner_names.hpp"
 #include "mrpp/experiment/runner.hpp"
 #include "mrpp/io/files.hpp"
 #include "mrpp/planners/registry.hpp"
@@ -202,6 +203,15 @@ void add_experiment_command(CLI::App& app) {
     if (any_noise) files::write_file(out_dir / "noise.csv", noise_csv.str(), "noise.csv");
     cleanup.active = false;
     std::cout << experiment::render_summary_md(report.summary);
+    // The advice a fleet-size question needs, last so it is seen without scrolling; summary.md
+    // has the same numbers in its "Fleet size" table.
+    for (const experiment::FleetKnee& k : experiment::fleet_knees(report.summary.groups)) {
+      std::cout << fmt::format(
+          "knee: {} on {}: {} robots ({:.1f} tasks/h, >= {:.0f} % of best {:.1f} at {} robots)\n",
+          experiment::display_name(k.planner), text::one_line(k.map, 200), k.knee_robots,
+          k.knee_tasks_per_hour, 100.0 * experiment::kKneeFraction, k.best_tasks_per_hour,
+          k.best_robots);
+    }
     std::printf("\nwrote %s/{trials.csv,summary.md,summary.json,manifest.json%s}\n",
                 text::one_line(opt->out).c_str(), a.plots ? ",fig_*.png,fig_*.svg" : "");
   });

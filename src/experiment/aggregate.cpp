@@ -220,6 +220,46 @@ double GroupSummary::value(std::string_view name) const {
   throw Error(fmt::format("summary: no aggregate named '{}'", name));
 }
 
+std::vector<FleetKnee> fleet_knees(const std::vector<GroupSummary>& groups) {
+  std::vector<FleetKnee> out;
+  // Groups come sorted by map, planner, robots: each (map, planner) is one contiguous run.
+  std::vector<std::pair<int, double>> curve;  // (robots, tasks/h), rising robots
+  auto close_curve = [&](const GroupSummary& last) {
+    if (curve.empty()) return;
+    FleetKnee k;
+    k.map = last.map;
+    k.planner = last.planner;
+    k.best_tasks_per_hour = -1.0;
+    for (const auto& [robots, tph] : curve) {
+      if (tph > k.best_tasks_per_hour) {  // strict: a tie keeps the smaller fleet
+        k.best_tasks_per_hour = tph;
+        k.best_robots = robots;
+      }
+    }
+    k.threshold_tasks_per_hour = kKneeFraction * k.best_tasks_per_hour;
+    for (const auto& [robots, tph] : curve) {
+      if (tph >= k.threshold_tasks_per_hour) {
+        k.knee_robots = robots;
+        k.knee_tasks_per_hour = tph;
+        break;
+      }
+    }
+    out.push_back(std::move(k));
+    curve.clear();
+  };
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const GroupSummary& g = groups[i];
+    const double duration_s = g.value("duration_s");
+    if (g.throughput.n > 0 && duration_s > 0.0) {
+      curve.emplace_back(g.robots, g.throughput.mean * 3600.0 / duration_s);
+    }
+    const bool last_of_curve =
+        i + 1 == groups.size() || groups[i + 1].map != g.map || groups[i + 1].planner != g.planner;
+    if (last_of_curve) close_curve(g);
+  }
+  return out;
+}
+
 Summary summarize(const std::vector<TrialResult>& trials) {
   Summary out;
   std::map<GroupKey, std::vector<const TrialResult*>> groups;
@@ -434,6 +474,7 @@ std::string render_summary_md(const Summary& s) {
     line();
   }
 
+  const std::vector<FleetKnee> knees = fleet_knees(s.groups);
   for (const std::string& map : tot.maps) {
     std::vector<int> sizes;
     std::vector<std::string> planners;
@@ -564,6 +605,24 @@ std::string render_summary_md(const Summary& s) {
         row += fmt::format(" {} |", g ? mean_ci(g->throughput, 1) : std::string(kDash));
       }
       line(row);
+    }
+    line();
+
+    // Fleet-size advice.
+    line("### Fleet size (knee of the throughput curve)");
+    line();
+    line(fmt::format(
+        "Knee: the smallest fleet whose mean throughput is at least {:.0f} % of the planner's best "
+        "mean on this map, so adding robots beyond the knee buys under {:.0f} % of the best "
+        "throughput. Throughput in tasks per hour, mean over seeds.",
+        100.0 * kKneeFraction, 100.0 * (1.0 - kKneeFraction)));
+    line();
+    line("| Planner | Knee (robots) | Throughput at knee | Best (robots) | Best throughput |");
+    line("|---|--:|--:|--:|--:|");
+    for (const FleetKnee& k : knees) {
+      if (k.map != map) continue;
+      line(fmt::format("| {} | {} | {:.1f} | {} | {:.1f} |", display_name(k.planner), k.knee_robots,
+                       k.knee_tasks_per_hour, k.best_robots, k.best_tasks_per_hour));
     }
     line();
 
@@ -712,6 +771,18 @@ json summary_to_json(const Summary& s) {
                                        {"trials", p.trials},
                                        {"poe_avg", stat_json(p.poe_avg)},
                                        {"poe_task", stat_json(p.poe_task)}});
+  }
+  j["fleet_size"] = json::array();
+  for (const FleetKnee& k : fleet_knees(s.groups)) {
+    j["fleet_size"].push_back(json{{"map", k.map},
+                                   {"planner", k.planner},
+                                   {"label", display_name(k.planner)},
+                                   {"knee_robots", k.knee_robots},
+                                   {"knee_throughput", k.knee_tasks_per_hour},
+                                   {"best_robots", k.best_robots},
+                                   {"best_throughput", k.best_tasks_per_hour},
+                                   {"threshold", kKneeFraction},
+                                   {"threshold_throughput", k.threshold_tasks_per_hour}});
   }
   json paper{{"fleet_sizes", kPaperFleetSizes}, {"rows", json::array()}};
   for (const auto& row : kPaperTable2) {

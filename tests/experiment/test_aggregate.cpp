@@ -426,8 +426,9 @@ TEST(Summary, JsonSchemaKeys) {
     for (const auto& [key, v] : o.items()) k.insert(key);
     return k;
   };
-  EXPECT_EQ(keys(j), (std::set<std::string>{"format", "version", "confidence", "totals", "groups",
-                                            "table2", "ranges", "poe_by_planner", "paper_table2"}));
+  EXPECT_EQ(keys(j),
+            (std::set<std::string>{"format", "version", "confidence", "totals", "groups", "table2",
+                                   "ranges", "poe_by_planner", "fleet_size", "paper_table2"}));
   EXPECT_EQ(j["format"], "mrpp-summary");
   EXPECT_EQ(j["version"], 1);
   EXPECT_EQ(
@@ -472,8 +473,114 @@ TEST(Summary, JsonSchemaKeys) {
             (std::set<std::string>{"map", "planner", "label", "min", "max", "fleet_sizes"}));
   EXPECT_EQ(keys(j["poe_by_planner"][0]),
             (std::set<std::string>{"map", "planner", "label", "trials", "poe_avg", "poe_task"}));
+  EXPECT_EQ(keys(j["fleet_size"][0]),
+            (std::set<std::string>{"map", "planner", "label", "knee_robots", "knee_throughput",
+                                   "best_robots", "best_throughput", "threshold",
+                                   "threshold_throughput"}));
   EXPECT_EQ(j["paper_table2"]["fleet_sizes"], nlohmann::json({5, 6, 7, 8, 9, 10}));
   EXPECT_EQ(j["paper_table2"]["rows"].size(), 6u);
+}
+
+// ---- fleet-size knee ------------------------------------------------------------------------
+
+/// Three seeds per fleet size whose mean is `mean[i]` tasks per trial at `robots[i]`.
+std::vector<TrialResult> curve(const std::string& planner, const std::vector<int>& robots,
+                               const std::vector<int>& mean, double duration_s = 3600) {
+  std::vector<TrialResult> out;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    for (int d : {-1, 0, 1}) {
+      TrialResult t = trial(planner, robots[i], static_cast<std::uint64_t>(d + 2), mean[i] + d);
+      t.duration_s = duration_s;
+      out.push_back(t);
+    }
+  }
+  return out;
+}
+
+const nlohmann::json& knee_json(const nlohmann::json& j, const std::string& planner) {
+  for (const auto& k : j["fleet_size"]) {
+    if (k["planner"] == planner) return k;
+  }
+  throw std::runtime_error("no knee for " + planner);
+}
+
+TEST(FleetKnee, RisingThenFlatCurveHasItsKneeWhereItFlattens) {
+  // 95 % of 100 is 95: 94 at 10 robots misses it, 96 at 15 makes it.
+  const Summary s = summarize(curve("fragment-space-time", {5, 10, 15, 20}, {60, 94, 96, 100}));
+  const auto j = summary_to_json(s);
+  ASSERT_EQ(j["fleet_size"].size(), 1u);
+  const auto& k = knee_json(j, "fragment-space-time");
+  EXPECT_EQ(k["map"], "farm");
+  EXPECT_EQ(k["label"], "FP (space-time)");
+  EXPECT_EQ(k["knee_robots"], 15);
+  EXPECT_DOUBLE_EQ(k["knee_throughput"].get<double>(), 96.0);
+  EXPECT_EQ(k["best_robots"], 20);
+  EXPECT_DOUBLE_EQ(k["best_throughput"].get<double>(), 100.0);
+  EXPECT_DOUBLE_EQ(k["threshold"].get<double>(), 0.95);
+  EXPECT_DOUBLE_EQ(k["threshold_throughput"].get<double>(), 95.0);
+  const std::string md = render_summary_md(s);
+  EXPECT_NE(md.find("### Fleet size (knee of the throughput curve)"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Planner | Knee (robots) | Throughput at knee | Best (robots) | Best "
+                    "throughput |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| FP (space-time) | 15 | 96.0 | 20 | 100.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("adding robots beyond the knee buys under 5 %"), std::string::npos) << md;
+}
+
+TEST(FleetKnee, FallingCurveHasItsKneeAtTheSmallestFleet) {
+  const auto j = summary_to_json(summarize(curve("pbs", {5, 10, 20, 40}, {85, 59, 32, 11})));
+  const auto& k = knee_json(j, "pbs");
+  EXPECT_EQ(k["knee_robots"], 5);
+  EXPECT_EQ(k["best_robots"], 5);
+  EXPECT_DOUBLE_EQ(k["best_throughput"].get<double>(), 85.0);
+  EXPECT_DOUBLE_EQ(k["knee_throughput"].get<double>(), 85.0);
+}
+
+TEST(FleetKnee, TiesGoToTheSmallerFleet) {
+  // Best 80 at both 10 and 20: the best is the smaller fleet; 76 at 5 is exactly 95 % of 80.
+  auto t = curve("pp-name", {5, 10, 20}, {76, 80, 80});
+  const auto flat = curve("naive", {5, 10, 20}, {50, 50, 50});
+  t.insert(t.end(), flat.begin(), flat.end());
+  const Summary s = summarize(t);
+  const auto j = summary_to_json(s);
+  ASSERT_EQ(j["fleet_size"].size(), 2u);
+  EXPECT_EQ(j["fleet_size"][0]["planner"], "naive");  // paper order
+  const auto& pp = knee_json(j, "pp-name");
+  EXPECT_EQ(pp["best_robots"], 10);
+  EXPECT_EQ(pp["knee_robots"], 5);
+  EXPECT_DOUBLE_EQ(pp["threshold_throughput"].get<double>(), 76.0);
+  const auto& naive = knee_json(j, "naive");
+  EXPECT_EQ(naive["best_robots"], 5);
+  EXPECT_EQ(naive["knee_robots"], 5);
+  const std::string md = render_summary_md(s);
+  EXPECT_NE(md.find("| PP (name) | 5 | 76.0 | 10 | 80.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Naive | 5 | 50.0 | 5 | 50.0 |"), std::string::npos) << md;
+}
+
+TEST(FleetKnee, SingleFleetSizeIsItsOwnKneeAndThroughputIsPerHour) {
+  // 30 tasks in half an hour is 60 tasks/h.
+  const Summary s = summarize(curve("pbs", {8}, {30}, 1800));
+  const auto j = summary_to_json(s);
+  const auto& k = knee_json(j, "pbs");
+  EXPECT_EQ(k["knee_robots"], 8);
+  EXPECT_EQ(k["best_robots"], 8);
+  EXPECT_DOUBLE_EQ(k["best_throughput"].get<double>(), 60.0);
+  EXPECT_DOUBLE_EQ(k["threshold_throughput"].get<double>(), 57.0);
+  EXPECT_NE(render_summary_md(s).find("| PBS | 8 | 60.0 | 8 | 60.0 |"), std::string::npos);
+}
+
+TEST(FleetKnee, EachMapHasItsOwnKnee) {
+  auto t = curve("pbs", {5, 10}, {50, 100});
+  auto other = curve("pbs", {5, 10}, {100, 50});
+  for (auto& x : other) x.map = "other";
+  t.insert(t.end(), other.begin(), other.end());
+  const auto knees = fleet_knees(summarize(t).groups);
+  ASSERT_EQ(knees.size(), 2u);
+  EXPECT_EQ(knees[0].map, "farm");
+  EXPECT_EQ(knees[0].knee_robots, 10);
+  EXPECT_EQ(knees[1].map, "other");
+  EXPECT_EQ(knees[1].knee_robots, 5);
 }
 
 // ---- figures -------------------------------------------------------------------------------

@@ -140,11 +140,30 @@ struct Summary {
   Totals totals;
 };
 
+/// Fleet-size advice: the knee of one planner's throughput curve on one map.
+struct FleetKnee {
+  std::string map;
+  std::string planner;
+  int knee_robots = 0;                    ///< smallest fleet with mean >= kKneeFraction * best
+  double knee_tasks_per_hour = 0.0;       ///< mean over seeds at the knee
+  int best_robots = 0;                    ///< smallest fleet with the highest mean
+  double best_tasks_per_hour = 0.0;       ///< the highest mean
+  double threshold_tasks_per_hour = 0.0;  ///< kKneeFraction * best_tasks_per_hour
+};
+/// A fleet within this fraction of the best mean throughput counts as saturated.
+inline constexpr double kKneeFraction = 0.95;
+
+/// One knee per (map, planner) of `groups` (in their order: map, paper order), from each group's
+/// mean throughput in tasks per hour (mean tasks per trial * 3600 / mean trial length). Groups
+/// with no throughput value are skipped.
+std::vector<FleetKnee> fleet_knees(const std::vector<GroupSummary>& groups);
+
 /// Groups and summarises `trials` (which must not hold two trials with the same map, planner,
 /// robots and seed; throws mrpp::Error otherwise).
 Summary summarize(const std::vector<TrialResult>& trials);
 
-/// summary.md: Table II (ours beside the paper's), absolute throughput, POE per planner, a
+/// summary.md: Table II (ours beside the paper's), absolute throughput, the fleet-size knee per
+/// planner, POE per planner, a
 /// per-group table and the sanity counts (collisions of non-naive planners flagged loudly).
 std::string render_summary_md(const Summary& s);
 
