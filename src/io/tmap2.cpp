@@ -117,14 +117,14 @@ class Tmap2Reader {
     const YamlNode* list = yaml_get(root, "nodes");
     if (list == nullptr) fail(root->line, "no 'nodes' list (is this a tmap2 file?)");
     if (!list->is_null() && !list->is_sequence()) fail(list->line, "'nodes' is not a list");
-    if (list->is_null() || list->items.empty()) fail(list->line, "the map has no nodes");
+    if (list->is_null() || list->items().empty()) fail(list->line, "the map has no nodes");
 
     std::vector<PendingNode> nodes;
-    nodes.reserve(list->items.size());
+    nodes.reserve(list->items().size());
     std::unordered_map<std::string_view, std::size_t> index;
-    index.reserve(list->items.size());
-    for (std::size_t i = 0; i < list->items.size(); ++i) {
-      nodes.push_back(read_node(list->items[i], i));
+    index.reserve(list->items().size());
+    for (std::size_t i = 0; i < list->items().size(); ++i) {
+      nodes.push_back(read_node(list->items()[i], i));
       const PendingNode& n = nodes.back();
       const auto [it, fresh] = index.emplace(n.name, i);
       if (!fresh) {
@@ -274,7 +274,7 @@ class Tmap2Reader {
       if (tags->is_scalar()) {
         out.tags.emplace_back(tags->scalar);
       } else if (tags->is_sequence()) {
-        for (const YamlNode* t : tags->items) {
+        for (const YamlNode* t : tags->items()) {
           if (!t->is_scalar())
             fail(line_of(t, out.line), what + ": meta.tag is not a list of names");
           out.tags.emplace_back(t->scalar);
@@ -288,9 +288,9 @@ class Tmap2Reader {
     const YamlNode* edges = yaml_get(node, "edges");
     if (edges != nullptr && !edges->is_null()) {
       if (!edges->is_sequence()) fail(line_of(edges, out.line), what + ": 'edges' is not a list");
-      out.edges.reserve(edges->items.size());
-      for (std::size_t k = 0; k < edges->items.size(); ++k) {
-        out.edges.push_back(read_edge(edges->items[k], out, k));
+      out.edges.reserve(edges->items().size());
+      for (std::size_t k = 0; k < edges->items().size(); ++k) {
+        out.edges.push_back(read_edge(edges->items()[k], out, k));
       }
     }
     return out;
@@ -386,7 +386,7 @@ class Tmap2Reader {
     if (config == nullptr) return nullptr;
     if (config->is_map()) return yaml_get(config, "top_vel");
     if (config->is_sequence()) {
-      for (const YamlNode* item : config->items) {
+      for (const YamlNode* item : config->items()) {
         if (const YamlNode* v = yaml_get(item, "top_vel")) return v;
         const YamlNode* name = yaml_get(item, "name");
         if (name != nullptr && name->is_scalar() && trim(name->scalar) == "top_vel") {

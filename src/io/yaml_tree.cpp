@@ -23,6 +23,32 @@ std::string_view YamlDoc::keep(std::string s) {
   return strings_.emplace_back(std::move(s));
 }
 
+template <class T>
+const T* YamlDoc::Arena<T>::copy(std::span<const T> from) {
+  if (from.empty()) return nullptr;
+  if (capacity_ - used_ < from.size()) {
+    // A new block; the rest of the last one stays unused (at most one list's worth).
+    constexpr std::size_t kBlock = 4096;
+    capacity_ = std::max(kBlock, from.size());
+    blocks_.push_back(std::make_unique<T[]>(capacity_));
+    used_ = 0;
+  }
+  T* out = blocks_.back().get() + used_;
+  std::copy(from.begin(), from.end(), out);
+  used_ += from.size();
+  return out;
+}
+
+void YamlDoc::set_items(YamlNode* n, std::span<const YamlNode* const> items) {
+  n->children = items_.copy(items);
+  n->count = static_cast<std::uint32_t>(items.size());
+}
+
+void YamlDoc::set_entries(YamlNode* n, std::span<const YamlNode::Entry> entries) {
+  n->children = entries_.copy(entries);
+  n->count = static_cast<std::uint32_t>(entries.size());
+}
+
 namespace {
 
 using Kind = YamlNode::Kind;
@@ -60,9 +86,12 @@ void append_utf8(std::string& out, std::uint32_t cp) {
 /// complete already, with their own merges applied, so each merge is worked out once however
 /// often its result is merged again (no doubling per level), and `budget` bounds the entries a
 /// document's merges may look at in all.
-void apply_merge(YamlNode* n, std::size_t& budget) {
+using Entry = YamlNode::Entry;
+
+void apply_merge(std::vector<Entry>& entries, std::size_t first, std::size_t& budget) {
   const YamlNode* merge = nullptr;
-  for (const auto& [k, v] : n->entries) {
+  for (std::size_t i = first; i < entries.size(); ++i) {
+    const auto& [k, v] = entries[i];
     if (k == "<<") {
       merge = v;
       break;
@@ -73,16 +102,16 @@ void apply_merge(YamlNode* n, std::size_t& budget) {
   if (merge->is_map()) {
     bases.push_back(merge);
   } else if (merge->is_sequence()) {
-    bases = merge->items;
+    bases.assign(merge->items().begin(), merge->items().end());
   }
   std::unordered_set<std::string_view> have;
-  for (const auto& entry : n->entries) have.insert(entry.first);
+  for (std::size_t i = first; i < entries.size(); ++i) have.insert(entries[i].first);
   for (const YamlNode* base : bases) {
     if (!base->is_map()) continue;
-    for (const auto& [k, v] : base->entries) {
+    for (const auto& [k, v] : base->entries()) {
       if (budget == 0) throw std::length_error("YAML merge keys (<<) expand to too many entries");
       --budget;
-      if (have.insert(k).second) n->entries.emplace_back(k, v);
+      if (have.insert(k).second) entries.emplace_back(k, v);
     }
   }
 }
@@ -393,10 +422,12 @@ class FastParser {
     char c = s[i];
     if (c == '[') {
       YamlNode* n = doc_.make(Kind::kSequence, line);
+      const std::size_t first = item_stack_.size();
       ++i;
       skip();
       while (i < s.size() && s[i] != ']') {
-        n->items.push_back(parse_flow(s, i, line));
+        const YamlNode* item = parse_flow(s, i, line);
+        item_stack_.push_back(item);
         skip();
         if (i < s.size() && s[i] == ',') {
           ++i;
@@ -407,10 +438,12 @@ class FastParser {
       }
       if (i >= s.size()) throw Unsupported{};
       ++i;
+      end_items(n, first);
       return n;
     }
     if (c == '{') {
       YamlNode* n = doc_.make(Kind::kMap, line);
+      const std::size_t first = entry_stack_.size();
       ++i;
       skip();
       while (i < s.size() && s[i] != '}') {
@@ -426,7 +459,7 @@ class FastParser {
         } else {
           value = parse_flow(s, i, line);
         }
-        n->entries.emplace_back(key->scalar, value);
+        entry_stack_.emplace_back(key->scalar, value);
         skip();
         if (i < s.size() && s[i] == ',') {
           ++i;
@@ -437,7 +470,7 @@ class FastParser {
       }
       if (i >= s.size()) throw Unsupported{};
       ++i;
-      apply_merge(n, merge_budget_);
+      end_entries(n, first);
       return n;
     }
     return parse_flow_scalar(s, i, line, false);
@@ -552,6 +585,7 @@ class FastParser {
   const YamlNode* parse_sequence(int indent) {
     DepthGuard guard(depth_);
     YamlNode* seq = doc_.make(Kind::kSequence, lines_[pos_].number);
+    const std::size_t first = item_stack_.size();
     while (pos_ < lines_.size()) {
       Line& l = lines_[pos_];
       if (l.indent < indent) break;
@@ -560,7 +594,8 @@ class FastParser {
       std::string_view rest = skip_spaces(l.content.substr(1));
       if (rest.empty() || rest[0] == '#') {
         ++pos_;
-        seq->items.push_back(parse_value_block(indent, false, l.number));
+        const YamlNode* item = parse_value_block(indent, false, l.number);
+        item_stack_.push_back(item);
         continue;
       }
       if (rest[0] == '&') {
@@ -575,7 +610,7 @@ class FastParser {
           end_inline(indent);
         }
         end_anchor(anchor, item);
-        seq->items.push_back(item);
+        item_stack_.push_back(item);
         continue;
       }
       if (is_seq_entry(rest) || is_map_entry(rest)) {
@@ -583,18 +618,22 @@ class FastParser {
         // the nested collection starts.
         l.indent += static_cast<int>(rest.data() - l.content.data());
         l.content = rest;
-        seq->items.push_back(parse_collection_at(l.indent));
+        const YamlNode* item = parse_collection_at(l.indent);
+        item_stack_.push_back(item);
         continue;
       }
-      seq->items.push_back(parse_inline(rest, l.number));
+      const YamlNode* item = parse_inline(rest, l.number);
+      item_stack_.push_back(item);
       end_inline(indent);
     }
+    end_items(seq, first);
     return seq;
   }
 
   const YamlNode* parse_map(int indent) {
     DepthGuard guard(depth_);
     YamlNode* map = doc_.make(Kind::kMap, lines_[pos_].number);
+    const std::size_t first = entry_stack_.size();
     while (pos_ < lines_.size()) {
       const Line& l = lines_[pos_];
       if (l.indent < indent) break;
@@ -620,15 +659,29 @@ class FastParser {
         value = parse_inline(rest, number);
         end_inline(indent);
       }
-      map->entries.emplace_back(key, value);
+      entry_stack_.emplace_back(key, value);
     }
-    apply_merge(map, merge_budget_);
+    end_entries(map, first);
     return map;
+  }
+
+  // The children of the collection being read are on a stack shared by every level (a nested
+  // collection takes its own off before its parent adds it): no vector per collection.
+  void end_items(YamlNode* n, std::size_t first) {
+    doc_.set_items(n, std::span(item_stack_).subspan(first));
+    item_stack_.resize(first);
+  }
+  void end_entries(YamlNode* n, std::size_t first) {
+    apply_merge(entry_stack_, first, merge_budget_);
+    doc_.set_entries(n, std::span(entry_stack_).subspan(first));
+    entry_stack_.resize(first);
   }
 
   YamlDoc& doc_;
   std::size_t merge_budget_;
   std::vector<Line> lines_;
+  std::vector<const YamlNode*> item_stack_;
+  std::vector<Entry> entry_stack_;
   std::size_t pos_ = 0;
   int depth_ = 0;
   struct Defined {
@@ -655,14 +708,17 @@ YamlNode* convert(const YAML::Node& n, YamlDoc& doc, int depth, std::size_t& bud
     }
     case YAML::NodeType::Sequence: {
       YamlNode* out = doc.make(Kind::kSequence, line);
-      out->items.reserve(n.size());
+      std::vector<const YamlNode*> items;
+      items.reserve(n.size());
       for (const YAML::Node& item : n) {
-        out->items.push_back(convert(item, doc, depth + 1, budget, merges));
+        items.push_back(convert(item, doc, depth + 1, budget, merges));
       }
+      doc.set_items(out, items);
       return out;
     }
     case YAML::NodeType::Map: {
       YamlNode* out = doc.make(Kind::kMap, line);
+      std::vector<Entry> entries;
       for (const auto& kv : n) {
         // Complex (non-scalar) keys cannot name anything a map file uses; keep them unnamed.
         std::string_view key = kv.first.IsScalar() ? doc.keep(kv.first.Scalar()) : "";
@@ -671,9 +727,10 @@ YamlNode* convert(const YAML::Node& n, YamlDoc& doc, int depth, std::size_t& bud
         // to name (and the one the fast reader gives).
         const int key_line = kv.first.Mark().line;
         if (value->is_null() && key_line >= 0) value->line = key_line + 1;
-        out->entries.emplace_back(key, value);
+        entries.emplace_back(key, value);
       }
-      apply_merge(out, merges);
+      apply_merge(entries, 0, merges);
+      doc.set_entries(out, entries);
       return out;
     }
     default:
@@ -705,7 +762,7 @@ std::unique_ptr<YamlDoc> parse_yaml_cpp(std::string_view text, std::size_t max_n
 
 const YamlNode* yaml_get(const YamlNode* n, std::string_view key) {
   if (n == nullptr || !n->is_map()) return nullptr;
-  for (const auto& [k, v] : n->entries) {
+  for (const auto& [k, v] : n->entries()) {
     if (k == key) return v;
   }
   return nullptr;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -19,11 +20,24 @@ namespace mrpp::io::detail {
 
 struct YamlNode {
   enum class Kind : std::uint8_t { kNull, kScalar, kSequence, kMap };
+  using Entry = std::pair<std::string_view, const YamlNode*>;
   Kind kind = Kind::kNull;
-  int line = 0;                        ///< 1-based line where the node starts; 0 if unknown
-  std::string_view scalar;             ///< text of a kScalar (quotes and escapes removed)
-  std::vector<const YamlNode*> items;  ///< kSequence
-  std::vector<std::pair<std::string_view, const YamlNode*>> entries;  ///< kMap, in file order
+  int line = 0;             ///< 1-based line where the node starts; 0 if unknown
+  std::uint32_t count = 0;  ///< number of items or entries
+  std::string_view scalar;  ///< text of a kScalar (quotes and escapes removed)
+  // The items (kSequence) or entries (kMap, in file order), held by the document. One pointer
+  // and a count rather than two vectors: a map file has about one node per line, so the node's
+  // size is a large part of the reader's peak memory (40 bytes here against 72).
+  const void* children = nullptr;
+
+  std::span<const YamlNode* const> items() const {
+    if (kind != Kind::kSequence) return {};
+    return {static_cast<const YamlNode* const*>(children), count};
+  }
+  std::span<const Entry> entries() const {
+    if (kind != Kind::kMap) return {};
+    return {static_cast<const Entry*>(children), count};
+  }
 
   bool is_null() const { return kind == Kind::kNull; }
   bool is_scalar() const { return kind == Kind::kScalar; }
@@ -31,19 +45,36 @@ struct YamlNode {
   bool is_map() const { return kind == Kind::kMap; }
 };
 
-/// Owns the nodes and the decoded strings. Scalars of a fast-parsed document may also point into
-/// the source text, which must outlive the document.
+/// Owns the nodes, their children lists and the decoded strings. Scalars of a fast-parsed
+/// document may also point into the source text, which must outlive the document.
 class YamlDoc {
  public:
   const YamlNode* root() const { return root_; }
   void set_root(const YamlNode* r) { root_ = r; }
   YamlNode* make(YamlNode::Kind kind, int line);
   std::string_view keep(std::string s);
+  /// Gives sequence `n` the items `items` (copied into the document).
+  void set_items(YamlNode* n, std::span<const YamlNode* const> items);
+  /// Gives map `n` the entries `entries` (copied into the document).
+  void set_entries(YamlNode* n, std::span<const YamlNode::Entry> entries);
 
  private:
+  /// Children lists packed end to end in blocks that never move (no slack per list, no
+  /// allocation per list).
+  template <class T>
+  class Arena {
+   public:
+    const T* copy(std::span<const T> from);
+
+   private:
+    std::vector<std::unique_ptr<T[]>> blocks_;
+    std::size_t used_ = 0, capacity_ = 0;
+  };
   // deques: growing them never moves the elements, so the pointers above stay valid.
   std::deque<YamlNode> nodes_;
   std::deque<std::string> strings_;
+  Arena<const YamlNode*> items_;
+  Arena<YamlNode::Entry> entries_;
   const YamlNode* root_ = nullptr;
 };
 
