@@ -86,14 +86,15 @@ std::string conjoin(const std::string& a, const std::string& b) {
 }
 
 struct PendingEdge {
-  std::string_view id;  // edge_id as written, or FROM_TO
-  std::string_view to;
+  // Copies, not views into the text or the YAML tree: both are freed before the map is built.
+  std::string id;  // edge_id as written, or FROM_TO
+  std::string to;
   int line = 0;
   map::EdgeSpec spec;
 };
 
 struct PendingNode {
-  std::string_view name;
+  std::string name;
   double x = 0.0, y = 0.0;
   int line = 0;
   std::vector<std::string> tags;
@@ -109,7 +110,15 @@ class Tmap2Reader {
         restriction_budget_(map::kRestrictionBytesPerInputByte * text_bytes +
                             map::kRestrictionBytesBase) {}
 
-  map::Map read(const YamlNode* root) {
+  /// What the map is built from, read out of the YAML tree so that the tree (and the text) can
+  /// be freed first: at the peak they were most of the reader's memory.
+  struct Collected {
+    std::string name;
+    std::vector<PendingNode> nodes;
+    std::unordered_map<std::string_view, std::size_t> index;  // keys: the nodes' names
+  };
+
+  Collected collect(const YamlNode* root) {
     if (root == nullptr || root->is_null()) fail(0, "the file is empty (expected a tmap2 map)");
     if (!root->is_map()) {
       fail(root->line, "not a tmap2 map: the top level is not a mapping");
@@ -119,9 +128,10 @@ class Tmap2Reader {
     if (!list->is_null() && !list->is_sequence()) fail(list->line, "'nodes' is not a list");
     if (list->is_null() || list->items().empty()) fail(list->line, "the map has no nodes");
 
-    std::vector<PendingNode> nodes;
-    nodes.reserve(list->items().size());
-    std::unordered_map<std::string_view, std::size_t> index;
+    Collected c;
+    std::vector<PendingNode>& nodes = c.nodes;
+    nodes.reserve(list->items().size());  // never grown again: the index keys stay valid
+    std::unordered_map<std::string_view, std::size_t>& index = c.index;
     index.reserve(list->items().size());
     for (std::size_t i = 0; i < list->items().size(); ++i) {
       nodes.push_back(read_node(list->items()[i], i));
@@ -133,9 +143,16 @@ class Tmap2Reader {
       }
     }
 
+    c.name = map_name(root);
+    return c;
+  }
+
+  map::Map build(Collected& c) const {
+    std::vector<PendingNode>& nodes = c.nodes;
+    const std::unordered_map<std::string_view, std::size_t>& index = c.index;
+    const std::string& name = c.name;
     map::MapBuilder builder(source_);
     // A map without a name is named after its file, whose path need not be UTF-8.
-    const std::string name = map_name(root);
     builder.set_name(name.empty() ? text::to_valid_utf8(source_) : name);
     builder.set_default_max_speed(options_.default_max_speed);
     for (const PendingNode& n : nodes) builder.add_node(std::string(n.name), n.x, n.y, n.tags);
@@ -322,7 +339,7 @@ class Tmap2Reader {
     if (id != nullptr && id->is_scalar() && !id->scalar.empty()) {
       out.id = id->scalar;
     } else {
-      out.id = synthesized_ids_.emplace_back(fmt::format("{}_{}", from.name, out.to));
+      out.id = fmt::format("{}_{}", from.name, out.to);
     }
     const std::string what = fmt::format("edge {}", q(out.id));
 
@@ -401,7 +418,6 @@ class Tmap2Reader {
   const Tmap2Options& options_;
   std::size_t restriction_budget_;
   // Backing store for edge ids made up for edges without one (a deque: stable addresses).
-  mutable std::deque<std::string> synthesized_ids_;
   mutable std::unordered_set<std::string> checked_restrictions_;
 };
 
@@ -552,8 +568,11 @@ std::string tmap2_text(const map::Map& m) {
 
 }  // namespace
 
-map::Map parse_tmap2(std::string_view yaml_text, const std::string& source_name,
-                     const Tmap2Options& options) {
+namespace {
+
+// `owned_text`, if given, holds yaml_text and is freed once the map's contents are read out.
+map::Map parse_tmap2_text(std::string_view yaml_text, const std::string& source_name,
+                          const Tmap2Options& options, std::string* owned_text) {
   if (!(options.default_max_speed > 0.0) || !std::isfinite(options.default_max_speed)) {
     throw ConfigError(
         fmt::format("default max speed must be a positive, finite speed in m/s, got {}",
@@ -583,12 +602,26 @@ map::Map parse_tmap2(std::string_view yaml_text, const std::string& source_name,
       throw MapError(source_name, e.what());
     }
   }
-  return Tmap2Reader(source_name, options, yaml_text.size()).read(doc->root());
+  Tmap2Reader reader(source_name, options, yaml_text.size());
+  Tmap2Reader::Collected collected = reader.collect(doc->root());
+  doc.reset();
+  if (owned_text) {
+    owned_text->clear();
+    owned_text->shrink_to_fit();
+  }
+  return reader.build(collected);
+}
+
+}  // namespace
+
+map::Map parse_tmap2(std::string_view yaml_text, const std::string& source_name,
+                     const Tmap2Options& options) {
+  return parse_tmap2_text(yaml_text, source_name, options, nullptr);
 }
 
 map::Map read_tmap2(const std::filesystem::path& file, const Tmap2Options& options) {
-  const std::string text = detail::read_text_file(file);
-  return parse_tmap2(text, file.string(), options);
+  std::string text = detail::read_text_file(file);
+  return parse_tmap2_text(text, file.string(), options, &text);
 }
 
 void write_tmap2(const map::Map& m, std::ostream& out) {

@@ -124,19 +124,27 @@ class FastParser {
  public:
   FastParser(std::string_view text, YamlDoc& doc)
       : doc_(doc), merge_budget_(merge_budget(text.size())) {
-    split_lines(text);
+    if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+    // Every line is checked before anything is parsed, so that text outside the subset goes
+    // to yaml-cpp whatever the parse would have met first; then the lines are read again one
+    // at a time as the parse goes (a table of them was a large part of the peak memory).
+    LineReader check(text);
+    Line scratch{};
+    while (check.next(scratch)) {
+    }
+    lines_ = LineReader(text);
+    has_line_ = lines_.next(line_);
   }
 
   const YamlNode* run() {
-    if (lines_.empty()) return doc_.make(Kind::kNull, 1);
-    const YamlNode* root = parse_collection_at(lines_[0].indent);
-    if (pos_ != lines_.size()) throw Unsupported{};
+    if (!has_line_) return doc_.make(Kind::kNull, 1);
+    const YamlNode* root = parse_collection_at(line_.indent);
+    if (has_line_) throw Unsupported{};
     return root;
   }
 
  private:
-  struct Line {  // 24 bytes: a line table the size of the file's line count is a large part of
-                 // the reader's peak memory
+  struct Line {
     std::string_view content;  // without indentation and trailing spaces; never empty
     int indent;
     int number;  // 1-based
@@ -144,48 +152,56 @@ class FastParser {
 
   // One logical line per non-blank, non-comment line. Tabs, directives and multi-document
   // streams are left to yaml-cpp.
-  void split_lines(std::string_view text) {
-    if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
-    // Sized once for map-like text (lines of 8 bytes or more): growing by doubling holds up to
-    // three times the table during a move. Capped so that blank lines reserve nothing extra.
-    const auto newlines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
-    lines_.reserve(std::min(newlines + 1, text.size() / 8 + 1));
-    bool ended = false;
-    int number = 0;
-    std::size_t start = 0;
-    while (start < text.size()) {
-      std::size_t end = text.find('\n', start);
-      if (end == std::string_view::npos) end = text.size();
-      std::string_view line = text.substr(start, end - start);
-      start = end + 1;
-      ++number;
-      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-      if (line.find('\t') != std::string_view::npos) throw Unsupported{};
-      std::size_t first = line.find_first_not_of(' ');
-      if (first == std::string_view::npos) continue;
-      std::size_t last = line.find_last_not_of(' ');
-      std::string_view content = line.substr(first, last - first + 1);
-      if (content[0] == '#') continue;
-      // Directives ("%YAML 1.1", but also a bare "%") are left to yaml-cpp.
-      if (first == 0 && content[0] == '%') throw Unsupported{};
-      if (first == 0 && (content == "---" || content.starts_with("--- ") || content == "..." ||
-                         content.starts_with("... "))) {
-        // A leading "---" is harmless; anything else (a second document) is not ours.
-        std::string_view rest = content.substr(3);
-        bool bare = rest.find_first_not_of(' ') == std::string_view::npos ||
-                    rest[rest.find_first_not_of(' ')] == '#';
-        if (!bare) throw Unsupported{};
-        if (content[0] == '-' && lines_.empty() && !ended) continue;
-        if (content[0] == '.') {
-          ended = true;
-          continue;
+  class LineReader {
+   public:
+    explicit LineReader(std::string_view text = {}) : rest_(text) {}
+    /// The next logical line into `out`; false at the end of the text.
+    bool next(Line& out) {
+      while (!rest_.empty()) {
+        std::size_t end = rest_.find('\n');
+        std::string_view line = rest_.substr(0, end);
+        rest_ = end == std::string_view::npos ? std::string_view{} : rest_.substr(end + 1);
+        ++number_;
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        if (line.find('\t') != std::string_view::npos) throw Unsupported{};
+        std::size_t first = line.find_first_not_of(' ');
+        if (first == std::string_view::npos) continue;
+        std::size_t last = line.find_last_not_of(' ');
+        std::string_view content = line.substr(first, last - first + 1);
+        if (content[0] == '#') continue;
+        // Directives ("%YAML 1.1", but also a bare "%") are left to yaml-cpp.
+        if (first == 0 && content[0] == '%') throw Unsupported{};
+        if (first == 0 && (content == "---" || content.starts_with("--- ") || content == "..." ||
+                           content.starts_with("... "))) {
+          // A leading "---" is harmless; anything else (a second document) is not ours.
+          std::string_view rest = content.substr(3);
+          bool bare = rest.find_first_not_of(' ') == std::string_view::npos ||
+                      rest[rest.find_first_not_of(' ')] == '#';
+          if (!bare) throw Unsupported{};
+          if (content[0] == '-' && !any_ && !ended_) continue;
+          if (content[0] == '.') {
+            ended_ = true;
+            continue;
+          }
+          throw Unsupported{};
         }
-        throw Unsupported{};
+        if (ended_) throw Unsupported{};
+        any_ = true;
+        out = Line{content, static_cast<int>(first), number_};
+        return true;
       }
-      if (ended) throw Unsupported{};
-      lines_.push_back(Line{content, static_cast<int>(first), number});
+      return false;
     }
-  }
+
+   private:
+    std::string_view rest_;
+    int number_ = 0;
+    bool ended_ = false;
+    bool any_ = false;  // a logical line was given
+  };
+
+  // Moves on to the next logical line.
+  void advance() { has_line_ = lines_.next(line_); }
 
   static bool is_seq_entry(std::string_view c) {
     return c[0] == '-' && (c.size() == 1 || c[1] == ' ');
@@ -522,8 +538,8 @@ class FastParser {
   // The value of a key (or sequence entry) whose inline part was empty: a nested block on the
   // next lines, an indentless sequence (PyYAML style, only for mapping values), or null.
   const YamlNode* parse_value_block(int parent_indent, bool mapping_value, int line) {
-    if (pos_ < lines_.size()) {
-      const Line& next = lines_[pos_];
+    if (has_line_) {
+      const Line& next = line_;
       if (next.indent > parent_indent) return parse_collection_at(next.indent);
       if (mapping_value && next.indent == parent_indent && is_seq_entry(next.content)) {
         return parse_sequence(parent_indent);
@@ -533,7 +549,7 @@ class FastParser {
   }
 
   const YamlNode* parse_collection_at(int indent) {
-    const Line& l = lines_[pos_];
+    const Line& l = line_;
     if (l.indent != indent) throw Unsupported{};
     if (is_seq_entry(l.content)) return parse_sequence(indent);
     if (is_map_entry(l.content)) return parse_map(indent);
@@ -543,8 +559,8 @@ class FastParser {
   // After an inline value on the current line: the next line may not be more indented (that
   // would be a continuation line of a multi-line scalar, or an error).
   void end_inline(int indent) {
-    ++pos_;
-    if (pos_ < lines_.size() && lines_[pos_].indent > indent) throw Unsupported{};
+    advance();
+    if (has_line_ && line_.indent > indent) throw Unsupported{};
   }
 
   // "&name rest": records nothing yet, returns the name and leaves the rest in `s`.
@@ -584,17 +600,18 @@ class FastParser {
 
   const YamlNode* parse_sequence(int indent) {
     DepthGuard guard(depth_);
-    YamlNode* seq = doc_.make(Kind::kSequence, lines_[pos_].number);
+    YamlNode* seq = doc_.make(Kind::kSequence, line_.number);
     const std::size_t first = item_stack_.size();
-    while (pos_ < lines_.size()) {
-      Line& l = lines_[pos_];
+    while (has_line_) {
+      Line& l = line_;  // the current line: read its number before moving on
+      const int number = l.number;
       if (l.indent < indent) break;
       if (l.indent > indent) throw Unsupported{};
       if (!is_seq_entry(l.content)) break;
       std::string_view rest = skip_spaces(l.content.substr(1));
       if (rest.empty() || rest[0] == '#') {
-        ++pos_;
-        const YamlNode* item = parse_value_block(indent, false, l.number);
+        advance();
+        const YamlNode* item = parse_value_block(indent, false, number);
         item_stack_.push_back(item);
         continue;
       }
@@ -602,11 +619,11 @@ class FastParser {
         const Anchor anchor = begin_anchor(rest);
         const YamlNode* item = nullptr;
         if (rest.empty() || rest[0] == '#') {
-          ++pos_;
-          item = at_anchor_line(parse_value_block(indent, false, l.number), l.number);
+          advance();
+          item = at_anchor_line(parse_value_block(indent, false, number), number);
         } else {
           if (is_seq_entry(rest) || is_map_entry(rest)) throw Unsupported{};
-          item = parse_inline(rest, l.number);
+          item = parse_inline(rest, number);
           end_inline(indent);
         }
         end_anchor(anchor, item);
@@ -622,7 +639,7 @@ class FastParser {
         item_stack_.push_back(item);
         continue;
       }
-      const YamlNode* item = parse_inline(rest, l.number);
+      const YamlNode* item = parse_inline(rest, number);
       item_stack_.push_back(item);
       end_inline(indent);
     }
@@ -632,10 +649,10 @@ class FastParser {
 
   const YamlNode* parse_map(int indent) {
     DepthGuard guard(depth_);
-    YamlNode* map = doc_.make(Kind::kMap, lines_[pos_].number);
+    YamlNode* map = doc_.make(Kind::kMap, line_.number);
     const std::size_t first = entry_stack_.size();
-    while (pos_ < lines_.size()) {
-      const Line& l = lines_[pos_];
+    while (has_line_) {
+      const Line& l = line_;
       if (l.indent < indent) break;
       if (l.indent > indent || is_seq_entry(l.content)) throw Unsupported{};
       std::string_view key, rest;
@@ -643,12 +660,12 @@ class FastParser {
       const int number = l.number;
       const YamlNode* value = nullptr;
       if (rest.empty() || rest[0] == '#') {
-        ++pos_;
+        advance();
         value = parse_value_block(indent, true, number);
       } else if (rest[0] == '&') {
         const Anchor anchor = begin_anchor(rest);
         if (rest.empty() || rest[0] == '#') {
-          ++pos_;
+          advance();
           value = at_anchor_line(parse_value_block(indent, true, number), number);
         } else {
           value = parse_inline(rest, number);
@@ -679,10 +696,11 @@ class FastParser {
 
   YamlDoc& doc_;
   std::size_t merge_budget_;
-  std::vector<Line> lines_;
+  LineReader lines_;
+  Line line_{};  // the current logical line, if has_line_
+  bool has_line_ = false;
   std::vector<const YamlNode*> item_stack_;
   std::vector<Entry> entry_stack_;
-  std::size_t pos_ = 0;
   int depth_ = 0;
   struct Defined {
     const YamlNode* node;
