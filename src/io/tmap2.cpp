@@ -118,6 +118,21 @@ class Tmap2Reader {
     std::unordered_map<std::string_view, std::size_t> index;  // keys: the nodes' names
   };
 
+  /// The sink for the fast YAML reader: reads each node entry out as soon as it is parsed, so
+  /// that the tree never holds the whole nodes list. An entry that is not a valid node is left
+  /// in the tree and read again by collect(), which then reports it in file order.
+  bool take(const YamlNode* item, std::size_t i) {
+    try {
+      PendingNode n = read_node(item, i);
+      if (streamed_.size() <= i) streamed_.resize(i + 1);
+      streamed_[i] = std::move(n);
+      return true;
+    } catch (...) {
+      return false;
+    }
+  }
+  void forget_taken() { streamed_.clear(); }
+
   Collected collect(const YamlNode* root) {
     if (root == nullptr || root->is_null()) fail(0, "the file is empty (expected a tmap2 map)");
     if (!root->is_map()) {
@@ -134,7 +149,8 @@ class Tmap2Reader {
     std::unordered_map<std::string_view, std::size_t>& index = c.index;
     index.reserve(list->items().size());
     for (std::size_t i = 0; i < list->items().size(); ++i) {
-      nodes.push_back(read_node(list->items()[i], i));
+      const YamlNode* item = list->items()[i];
+      nodes.push_back(item == nullptr ? std::move(streamed_[i]) : read_node(item, i));
       const PendingNode& n = nodes.back();
       const auto [it, fresh] = index.emplace(n.name, i);
       if (!fresh) {
@@ -414,6 +430,7 @@ class Tmap2Reader {
     return nullptr;
   }
 
+  std::vector<PendingNode> streamed_;  // entries take() read out, by position
   const std::string& source_;
   const Tmap2Options& options_;
   std::size_t restriction_budget_;
@@ -579,13 +596,18 @@ map::Map parse_tmap2_text(std::string_view yaml_text, const std::string& source_
                     options.default_max_speed));
   }
   detail::check_text(yaml_text, source_name);
+  Tmap2Reader reader(source_name, options, yaml_text.size());
+  const detail::ItemSink sink = [&reader](const YamlNode* item, std::size_t i) {
+    return reader.take(item, i);
+  };
   std::unique_ptr<detail::YamlDoc> doc;
   try {
-    if (options.fast_reader) doc = detail::parse_yaml_fast(yaml_text);
+    if (options.fast_reader) doc = detail::parse_yaml_fast(yaml_text, sink);
   } catch (const std::length_error& e) {
     throw MapError(source_name, e.what());
   }
   if (!doc) {
+    reader.forget_taken();
     try {
       doc = detail::parse_yaml_cpp(yaml_text, map::kYamlNodesBase + yaml_text.size());
     } catch (const YAML::DeepRecursion& e) {
@@ -602,7 +624,6 @@ map::Map parse_tmap2_text(std::string_view yaml_text, const std::string& source_
       throw MapError(source_name, e.what());
     }
   }
-  Tmap2Reader reader(source_name, options, yaml_text.size());
   Tmap2Reader::Collected collected = reader.collect(doc->root());
   doc.reset();
   if (owned_text) {

@@ -31,12 +31,33 @@ const T* YamlDoc::Arena<T>::copy(std::span<const T> from) {
     constexpr std::size_t kBlock = 4096;
     capacity_ = std::max(kBlock, from.size());
     blocks_.push_back(std::make_unique<T[]>(capacity_));
+    capacities_.push_back(capacity_);
     used_ = 0;
   }
   T* out = blocks_.back().get() + used_;
   std::copy(from.begin(), from.end(), out);
   used_ += from.size();
   return out;
+}
+
+template <class T>
+void YamlDoc::Arena<T>::rewind(std::size_t blocks, std::size_t used) {
+  blocks_.resize(blocks);
+  capacities_.resize(blocks);
+  used_ = used;
+  capacity_ = blocks == 0 ? 0 : capacities_.back();
+}
+
+YamlDoc::Mark YamlDoc::mark() const {
+  return {nodes_.size(), strings_.size(),   items_.blocks(),
+          items_.used(), entries_.blocks(), entries_.used()};
+}
+
+void YamlDoc::rewind(const Mark& m) {
+  nodes_.resize(m.nodes);
+  strings_.resize(m.strings);
+  items_.rewind(m.item_blocks, m.item_used);
+  entries_.rewind(m.entry_blocks, m.entry_used);
 }
 
 void YamlDoc::set_items(YamlNode* n, std::span<const YamlNode* const> items) {
@@ -122,8 +143,8 @@ std::size_t merge_budget(std::size_t text_bytes) {
 
 class FastParser {
  public:
-  FastParser(std::string_view text, YamlDoc& doc)
-      : doc_(doc), merge_budget_(merge_budget(text.size())) {
+  FastParser(std::string_view text, YamlDoc& doc, const ItemSink& sink)
+      : doc_(doc), sink_(sink), merge_budget_(merge_budget(text.size())) {
     if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
     // Every line is checked before anything is parsed, so that text outside the subset goes
     // to yaml-cpp whatever the parse would have met first; then the lines are read again one
@@ -602,55 +623,79 @@ class FastParser {
     DepthGuard guard(depth_);
     YamlNode* seq = doc_.make(Kind::kSequence, line_.number);
     const std::size_t first = item_stack_.size();
+    const bool streaming = std::exchange(stream_next_, false);
+    if (streaming) streamed_ = true;
     while (has_line_) {
-      Line& l = line_;  // the current line: read its number before moving on
-      const int number = l.number;
-      if (l.indent < indent) break;
-      if (l.indent > indent) throw Unsupported{};
-      if (!is_seq_entry(l.content)) break;
-      std::string_view rest = skip_spaces(l.content.substr(1));
-      if (rest.empty() || rest[0] == '#') {
-        advance();
-        const YamlNode* item = parse_value_block(indent, false, number);
-        item_stack_.push_back(item);
-        continue;
-      }
-      if (rest[0] == '&') {
-        const Anchor anchor = begin_anchor(rest);
-        const YamlNode* item = nullptr;
-        if (rest.empty() || rest[0] == '#') {
-          advance();
-          item = at_anchor_line(parse_value_block(indent, false, number), number);
-        } else {
-          if (is_seq_entry(rest) || is_map_entry(rest)) throw Unsupported{};
-          item = parse_inline(rest, number);
-          end_inline(indent);
+      if (streaming) {
+        // One item, then offered: a taken item is freed at once, so the tree never holds
+        // more than one of them.
+        const YamlDoc::Mark before = doc_.mark();
+        const std::uint64_t anchors_before = anchor_order_;
+        const std::size_t index = item_stack_.size() - first;
+        if (!parse_sequence_item(indent)) break;
+        const YamlNode* item = item_stack_.back();
+        if (anchor_order_ == anchors_before && sink_(item, index)) {
+          doc_.rewind(before);
+          item_stack_.back() = nullptr;
         }
-        end_anchor(anchor, item);
-        item_stack_.push_back(item);
         continue;
       }
-      if (is_seq_entry(rest) || is_map_entry(rest)) {
-        // A compact nested collection ("- key: value"): reparse this line from the column where
-        // the nested collection starts.
-        l.indent += static_cast<int>(rest.data() - l.content.data());
-        l.content = rest;
-        const YamlNode* item = parse_collection_at(l.indent);
-        item_stack_.push_back(item);
-        continue;
-      }
-      const YamlNode* item = parse_inline(rest, number);
-      item_stack_.push_back(item);
-      end_inline(indent);
+      if (!parse_sequence_item(indent)) break;
     }
     end_items(seq, first);
     return seq;
+  }
+
+  // Reads the sequence entry on the current line onto item_stack_; false if the current line
+  // is not an entry of this sequence.
+  bool parse_sequence_item(int indent) {
+    Line& l = line_;  // the current line: read its number before moving on
+    const int number = l.number;
+    if (l.indent < indent) return false;
+    if (l.indent > indent) throw Unsupported{};
+    if (!is_seq_entry(l.content)) return false;
+    std::string_view rest = skip_spaces(l.content.substr(1));
+    if (rest.empty() || rest[0] == '#') {
+      advance();
+      const YamlNode* item = parse_value_block(indent, false, number);
+      item_stack_.push_back(item);
+      return true;
+    }
+    if (rest[0] == '&') {
+      const Anchor anchor = begin_anchor(rest);
+      const YamlNode* item = nullptr;
+      if (rest.empty() || rest[0] == '#') {
+        advance();
+        item = at_anchor_line(parse_value_block(indent, false, number), number);
+      } else {
+        if (is_seq_entry(rest) || is_map_entry(rest)) throw Unsupported{};
+        item = parse_inline(rest, number);
+        end_inline(indent);
+      }
+      end_anchor(anchor, item);
+      item_stack_.push_back(item);
+      return true;
+    }
+    if (is_seq_entry(rest) || is_map_entry(rest)) {
+      // A compact nested collection ("- key: value"): reparse this line from the column where
+      // the nested collection starts.
+      l.indent += static_cast<int>(rest.data() - l.content.data());
+      l.content = rest;
+      const YamlNode* item = parse_collection_at(l.indent);
+      item_stack_.push_back(item);
+      return true;
+    }
+    const YamlNode* item = parse_inline(rest, number);
+    item_stack_.push_back(item);
+    end_inline(indent);
+    return true;
   }
 
   const YamlNode* parse_map(int indent) {
     DepthGuard guard(depth_);
     YamlNode* map = doc_.make(Kind::kMap, line_.number);
     const std::size_t first = entry_stack_.size();
+    stream_next_ = false;  // only a sequence is streamed
     while (has_line_) {
       const Line& l = line_;
       if (l.indent < indent) break;
@@ -661,7 +706,11 @@ class FastParser {
       const YamlNode* value = nullptr;
       if (rest.empty() || rest[0] == '#') {
         advance();
+        // The first "nodes" of the top-level mapping (the one yaml_get finds) is offered to
+        // the sink item by item.
+        stream_next_ = sink_ && !streamed_ && depth_ == 1 && key == "nodes";
         value = parse_value_block(indent, true, number);
+        stream_next_ = false;
       } else if (rest[0] == '&') {
         const Anchor anchor = begin_anchor(rest);
         if (rest.empty() || rest[0] == '#') {
@@ -695,6 +744,9 @@ class FastParser {
   }
 
   YamlDoc& doc_;
+  const ItemSink& sink_;
+  bool stream_next_ = false;  // the next block sequence is the one to stream
+  bool streamed_ = false;
   std::size_t merge_budget_;
   LineReader lines_;
   Line line_{};  // the current logical line, if has_line_
@@ -758,10 +810,10 @@ YamlNode* convert(const YAML::Node& n, YamlDoc& doc, int depth, std::size_t& bud
 
 }  // namespace
 
-std::unique_ptr<YamlDoc> parse_yaml_fast(std::string_view text) {
+std::unique_ptr<YamlDoc> parse_yaml_fast(std::string_view text, const ItemSink& sink) {
   auto doc = std::make_unique<YamlDoc>();
   try {
-    FastParser parser(text, *doc);
+    FastParser parser(text, *doc, sink);
     doc->set_root(parser.run());
   } catch (const Unsupported&) {
     return nullptr;

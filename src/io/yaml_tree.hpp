@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -58,6 +59,13 @@ class YamlDoc {
   /// Gives map `n` the entries `entries` (copied into the document).
   void set_entries(YamlNode* n, std::span<const YamlNode::Entry> entries);
 
+  /// Everything made so far; rewind() frees what was made after it (nodes, lists, strings).
+  struct Mark {
+    std::size_t nodes, strings, item_blocks, item_used, entry_blocks, entry_used;
+  };
+  Mark mark() const;
+  void rewind(const Mark& m);
+
  private:
   /// Children lists packed end to end in blocks that never move (no slack per list, no
   /// allocation per list).
@@ -65,9 +73,13 @@ class YamlDoc {
   class Arena {
    public:
     const T* copy(std::span<const T> from);
+    std::size_t blocks() const { return blocks_.size(); }
+    std::size_t used() const { return used_; }
+    void rewind(std::size_t blocks, std::size_t used);
 
    private:
     std::vector<std::unique_ptr<T[]>> blocks_;
+    std::vector<std::size_t> capacities_;
     std::size_t used_ = 0, capacity_ = 0;
   };
   // deques: growing them never moves the elements, so the pointers above stay valid.
@@ -78,10 +90,16 @@ class YamlDoc {
   const YamlNode* root_ = nullptr;
 };
 
+/// Called by the fast reader with each item of the top-level "nodes" block sequence as soon as
+/// the item is read, and its position. Returning true takes the item: the reader then frees it
+/// and leaves a nullptr in its place (the caller has read out what it needs). Items that define
+/// an anchor are never offered (a later alias may refer to them).
+using ItemSink = std::function<bool(const YamlNode* item, std::size_t index)>;
+
 /// Fast reader for block-style YAML (see above). Returns nullptr when the text is outside the
 /// supported subset or is malformed. Throws std::length_error when merge keys expand past their
-/// budget (map/limits.hpp); never throws otherwise.
-std::unique_ptr<YamlDoc> parse_yaml_fast(std::string_view text);
+/// budget (map/limits.hpp), and what `sink` throws; never throws otherwise.
+std::unique_ptr<YamlDoc> parse_yaml_fast(std::string_view text, const ItemSink& sink = {});
 
 /// Reads any YAML with yaml-cpp. Throws YAML::Exception (with its mark) on malformed text, and
 /// std::length_error if aliases expand to more than `max_nodes` nodes: the cap bounds the memory

@@ -291,6 +291,50 @@ nodes:
   EXPECT_EQ(m.node(m.node_id("a")).x, 0.0);
 }
 
+// The fast reader reads each node entry out as soon as it is parsed and frees it; an entry that
+// defines an anchor stays in the tree for the aliases after it.
+TEST_P(Tmap2Read, AnchorsInsideNodeEntries) {
+  const std::string text = R"(name: anchored
+nodes:
+- node:
+    name: a
+    pose: {position: &p {x: 1.0, y: 2.0}}
+    edges:
+    - &e {edge_id: a_b, node: b, action: row_traversal, properties: {max_speed: 0.3}}
+- node:
+    name: b
+    pose: {position: {x: 4.0, y: 6.0}}
+    edges:
+    - {<<: *e, edge_id: b_a, node: a}
+- node: {name: c, pose: {position: *p}}
+)";
+  const map::Map m = parse(text);
+  EXPECT_EQ(edge(m, "b", "a").action, "row_traversal");
+  EXPECT_EQ(edge(m, "b", "a").max_speed, 0.3);
+  EXPECT_EQ(m.node(m.node_id("c")).x, 1.0);
+  EXPECT_EQ(m.node(m.node_id("c")).y, 2.0);
+}
+
+// A bad entry is reported where the whole-tree reading reports it: the first fault in file
+// order, whichever of the entries before and after it were read out early.
+TEST_P(Tmap2Read, FirstFaultInFileOrder) {
+  const std::string bad_then_duplicate = R"(name: m
+nodes:
+- node: {name: a, pose: {position: {x: 0, y: 0}}}
+- node: {name: b}
+- node: {name: a, pose: {position: {x: 2, y: 0}}}
+)";
+  EXPECT_CONTAINS(error(bad_then_duplicate), "tiny.tmap2: line 4: node 'b' has no pose.position");
+  const std::string duplicate_then_bad = R"(name: m
+nodes:
+- node: {name: a, pose: {position: {x: 0, y: 0}}}
+- node: {name: a, pose: {position: {x: 2, y: 0}}}
+- node: {name: b}
+)";
+  EXPECT_CONTAINS(error(duplicate_then_bad),
+                  "tiny.tmap2: line 4: duplicate node name 'a' (first defined at line 3)");
+}
+
 TEST_P(Tmap2Read, MapNameFallsBackToPointsetThenMetricMap) {
   std::string text = kTwoNodes;
   text.replace(0, text.find('\n'), "pointset: the_pointset\nmetric_map: the_metric_map");
