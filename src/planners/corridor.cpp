@@ -250,6 +250,23 @@ bool CorridorPlanner::step_aside(const planning::RobotView& r, planning::Plan& p
   return true;
 }
 
+bool CorridorPlanner::screen(const planning::PlanningContext& ctx,
+                             std::vector<planning::RobotView>& view) {
+  if (cap_for_ != ctx.map) {
+    cap_ = opt_.admit_cap != 0 ? opt_.admit_cap : CorridorAdmission::derived_cap(*ctx.map);
+    cap_for_ = ctx.map;
+  }
+  if (cap_ < 0) return false;
+  admission_.update(ctx, cap_, [this](const planning::RobotView& r) { return empty_map_route(r); });
+  bool any = false;
+  for (planning::RobotView& r : view) {
+    if (!admission_.held(r.id)) continue;
+    r.goal = admission_.hold_at(r.id);  // packs the held robots at the dead ends
+    any = true;
+  }
+  return any;
+}
+
 void CorridorPlanner::plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) {
   const std::size_t n = ctx.robots.size();
   if (table_for_ != ctx.map || sized_robots_ != n) {
@@ -341,6 +358,12 @@ planning::PlannerInfo corridor_planner_info() {
        "true",
        "dead ends shared by several robots, ordered by the safety check (false: one at a time)",
        {}},
+      {"admit_cap",
+       planning::ParamType::kInt,
+       "0",
+       "admission control: at most this many robots pursue their tasks at once, oldest task "
+       "first, the others hold where they stand (0: derived from the map; -1: no metering)",
+       {}},
   };
   for (auto& d : planning::deferral_param_specs(false)) p.push_back(d);
   return {"corridor", "Corridor",
@@ -353,6 +376,7 @@ planning::PlannerInfo corridor_planner_info() {
             o.aside_nodes = v.get_int("aside_nodes");
             o.wait_off_claims = v.get_bool("wait_off_claims");
             o.share_dead_ends = v.get_bool("share_dead_ends");
+            o.admit_cap = v.get_int("admit_cap");
             return std::make_unique<CorridorPlanner>(o, planning::deferral_params_from(v));
           }};
 }

@@ -79,7 +79,10 @@ Plan BasePlanner::plan(const PlanningContext& ctx) {
   const DeferralResolver::DesiredRoute desired = [this](const RobotView& r) {
     return empty_map_route(r);
   };
-  DeferralResult deferred = s.deferral.update(ctx, s.holder, *s.search, desired);
+  s.screened.assign(ctx.robots.begin(), ctx.robots.end());
+  PlanningContext screened = ctx;
+  if (screen(ctx, s.screened)) screened.robots = s.screened;
+  DeferralResult deferred = s.deferral.update(screened, s.holder, *s.search, desired);
   s.effective = std::move(deferred.effective);
   s.deferral_reserved = std::move(deferred.reserved);
   for (auto& [id, path] : deferred.paths) plan.paths[id] = std::move(path);
@@ -94,6 +97,10 @@ Plan BasePlanner::plan(const PlanningContext& ctx) {
   plan_core(effective, plan);
   s.ctx = nullptr;
   return plan;
+}
+
+bool BasePlanner::screen(const PlanningContext&, std::vector<RobotView>&) {
+  return false;
 }
 
 void BasePlanner::begin_instance(const PlanningContext& ctx) {

@@ -26,6 +26,7 @@ struct BasePlanner::State {
   std::vector<std::size_t> name_rank;
   DeferralResolver deferral;
   std::vector<RobotView> effective;
+  std::vector<RobotView> screened;  // the view after screen()
   std::vector<NodeId> deferral_reserved;
 
   // ---- held_by_others: the held-and-reserved set, adjusted per call and undone on the next ----

@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "mrpp/planners/corridor_admission.hpp"
 #include "mrpp/planning/base_planner.hpp"
 #include "mrpp/routing/node_set.hpp"
 #include "mrpp/routing/route_search.hpp"
@@ -144,6 +145,9 @@ struct CorridorOptions {
   bool wait_off_claims = false;
   /// Dead ends shared by several robots (ordered by the safety check) instead of one at a time.
   bool share_dead_ends = true;
+  /// Admission control (corridor_admission.hpp): at most this many robots pursue their tasks at
+  /// once, the others hold; 0: derived from the map; < 0: everyone (no metering).
+  int admit_cap = 0;
 };
 
 class CorridorPlanner final : public planning::BasePlanner {
@@ -155,14 +159,20 @@ class CorridorPlanner final : public planning::BasePlanner {
     table_for_ = nullptr;
     sized_robots_ = 0;
     last_path_.clear();
+    admission_.reset();
+    cap_for_ = nullptr;
   }
 
   /// For tests: the safety model as the last instance left it.
   const CorridorSafety& safety() const { return safety_; }
   const CorridorTable& table() const { return table_; }
+  const CorridorAdmission& admission() const { return admission_; }
 
  protected:
   void plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) override;
+  /// Admission control: robots not admitted hold, their goals hidden.
+  bool screen(const planning::PlanningContext& ctx,
+              std::vector<planning::RobotView>& view) override;
 
  private:
   void build_claim(const planning::RobotView& r, std::vector<NodeId>& claim);
@@ -175,6 +185,9 @@ class CorridorPlanner final : public planning::BasePlanner {
   void report(planning::Plan& plan) const;
 
   CorridorOptions opt_;
+  CorridorAdmission admission_;
+  const map::Map* cap_for_ = nullptr;
+  int cap_ = -1;
   CorridorTable table_;
   const map::Map* table_for_ = nullptr;
   CorridorSafety safety_;

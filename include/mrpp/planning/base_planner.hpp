@@ -66,6 +66,11 @@ class BasePlanner : public Planner {
   /// `plan.paths` is sized already and holds the deferred robots' paths: fill the others.
   virtual void plan_core(const PlanningContext& ctx, Plan& plan) = 0;
 
+  /// Called before deferral and plan_core with `view` a copy of ctx.robots: a planner that keeps
+  /// some robots waiting (admission control) clears their goals there, so that deferral and
+  /// plan_core both see them as parked, and returns true. The default leaves the view unused.
+  virtual bool screen(const PlanningContext& ctx, std::vector<RobotView>& view);
+
   /// Sizes the buffers for this map and fleet and records who holds what (called by plan()).
   void begin_instance(const PlanningContext& ctx);
 

@@ -1,0 +1,66 @@
+#pragma once
+// Admission control for the Corridor Planner: traffic metering at the entry to the single-track
+// network, as ramp meters do on a motorway and as zone-controlled AGV systems cap the vehicles
+// released into a zone. Beyond a point, every robot more in the rows and on the headland only
+// adds waiting (throughput falls as the fleet grows), so at most `cap` robots are admitted: only
+// they pursue their tasks. The others hold where they stand, their goals hidden from deferral and
+// from the assignment (they look parked, so routes and claims go round them where the map
+// allows), until a place is free.
+//  - Grant order is task age: the oldest open task is admitted first (aging: no task starves).
+//  - An admitted robot stays admitted until its task is done.
+//  - A held robot standing on an admitted robot's way (its empty-map route, which for a goal in a
+//    dead end is also its way back out) is admitted at once, over the cap: it must move anyway,
+//    and holding it there would leave the admitted robot waiting for good. So a held robot never
+//    stands on an admitted robot's way, and the admitted robots can always finish.
+// The cap comes from the map (derived_cap) unless given.
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "mrpp/planning/planner.hpp"
+
+namespace mrpp::planners {
+
+class CorridorAdmission {
+ public:
+  /// The robot's way: its empty-map route from where it stands to its goal.
+  using Way = std::function<std::span<const NodeId>(const planning::RobotView&)>;
+
+  /// Decides who is admitted at this instance (see the file comment); `cap` < 0: everyone.
+  void update(const planning::PlanningContext& ctx, int cap, const Way& way);
+  /// Robots with a goal that are not admitted: hold where they stand.
+  bool held(RobotId r) const { return r < held_.size() && held_[r] != 0; }
+  bool admitted(RobotId r) const { return r < admitted_.size() && admitted_[r] != 0; }
+  /// Admitted robots with a goal at the last update (may exceed the cap: robots in the way).
+  std::size_t admitted_count() const { return count_; }
+  /// Where a held robot should wait: standing in a dead-end row, the deepest node it can reach
+  /// there over free nodes on no admitted robot's way (kNoNode: stay where it stands). Held
+  /// robots packed at the dead ends are behind no goal: goals are only given on free nodes.
+  NodeId hold_at(RobotId r) const { return r < hold_at_.size() ? hold_at_[r] : kNoNode; }
+  /// Is v on the way of an admitted robot (at the last update)?
+  bool on_admitted_way(NodeId v) const { return v < way_mark_.size() && way_mark_[v] != 0; }
+
+  /// The cap the map gives: 0.6 robots per dead-end row (rounded up), at least 2; -1 (no
+  /// metering) on maps without dead ends (docs/planners.md, "Corridor Planner", admission).
+  static int derived_cap(const map::Map& m);
+
+  void reset() { admitted_.clear(); }
+
+ private:
+  void place_held(const planning::PlanningContext& ctx);
+  std::vector<char> admitted_, held_;
+  std::vector<double> task_;    // per robot: task_start_time of the task it was admitted for
+  std::vector<char> on_way_;    // per node: on an admitted robot's way (during update)
+  std::vector<char> way_mark_;  // the same, kept after update (for tests)
+  std::vector<NodeId> hold_at_;
+  std::vector<RobotId> at_node_;  // per node: robot standing or arriving there
+  const map::Map* dead_for_ = nullptr;
+  std::vector<int> deeper_;        // per node in a dead-end row: the next node deeper (-1: none)
+  std::vector<NodeId> marked_;     // nodes set in on_way_
+  std::vector<RobotId> frontier_;  // admitted robots whose ways are still to mark
+  std::size_t count_ = 0;
+};
+
+}  // namespace mrpp::planners

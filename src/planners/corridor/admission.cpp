@@ -1,0 +1,143 @@
+// Admission control of the Corridor Planner (mrpp/planners/corridor_admission.hpp).
+
+#include "mrpp/planners/corridor_admission.hpp"
+
+#include <algorithm>
+
+#include "mrpp/map/map.hpp"
+
+namespace mrpp::planners {
+
+namespace {
+constexpr char kByAge = 1, kInTheWay = 2;  // how a robot was admitted
+bool has_task(const planning::RobotView& r) {
+  return r.goal != kNoNode && r.goal != r.at;
+}
+}  // namespace
+
+void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, const Way& way) {
+  const std::size_t n = ctx.robots.size();
+  admitted_.resize(n, 0);
+  task_.resize(n, 0.0);
+  held_.assign(n, 0);
+  on_way_.resize(ctx.map->node_count(), 0);
+  count_ = 0;
+  int by_age = 0;  // admitted in age order (kByAge)
+  for (const planning::RobotView& r : ctx.robots) {
+    char& a = admitted_[r.id];
+    if (!has_task(r)) {
+      a = 0;
+      continue;
+    }
+    // Admitted for an earlier task, or not metered at all.
+    if (a && task_[r.id] != r.task_start_time) a = 0;
+    // Admitted for being in the way: only while it still is (decided again below).
+    if (a == kInTheWay && !r.moving()) a = 0;
+    if (cap < 0) a = kByAge;
+    if (a) {
+      task_[r.id] = r.task_start_time;
+      frontier_.push_back(r.id);
+      ++count_;
+      if (a == kByAge) ++by_age;
+    }
+  }
+  // Closure: whoever holds a node on an admitted robot's way is admitted too (it must move).
+  const auto mark = [&](RobotId id) {
+    const std::span<const NodeId> w = way(ctx.robots[id]);
+    for (std::size_t k = 1; k < w.size(); ++k) {
+      if (!on_way_[w[k]]) marked_.push_back(w[k]);
+      on_way_[w[k]] = 1;
+    }
+  };
+  const auto in_the_way = [&](const planning::RobotView& r) {
+    return on_way_[r.at] || (r.leaving != kNoNode && on_way_[r.leaving]);
+  };
+  const auto admit = [&](const planning::RobotView& r, char how) {
+    admitted_[r.id] = how;
+    if (how == kByAge) ++by_age;
+    task_[r.id] = r.task_start_time;
+    frontier_.push_back(r.id);
+    ++count_;
+  };
+  std::vector<RobotId> waiting;  // oldest task first
+  for (const planning::RobotView& r : ctx.robots)
+    if (has_task(r) && !admitted_[r.id]) waiting.push_back(r.id);
+  std::stable_sort(waiting.begin(), waiting.end(), [&](RobotId a, RobotId b) {
+    return ctx.robots[a].task_start_time < ctx.robots[b].task_start_time;
+  });
+  std::size_t next = 0;  // into waiting: the next by age to admit when there is room
+  for (;;) {
+    while (!frontier_.empty()) {
+      const RobotId id = frontier_.back();
+      frontier_.pop_back();
+      mark(id);
+      // Held robots standing on the new marks.
+      for (RobotId w : waiting)
+        if (!admitted_[w] && in_the_way(ctx.robots[w])) admit(ctx.robots[w], kInTheWay);
+    }
+    while (next < waiting.size() && admitted_[waiting[next]]) ++next;
+    // Only robots admitted by age count against the cap: those in the way are admitted while
+    // they are, and counting them would starve the oldest tasks. (Counting them too was
+    // measured: seeds 1-3, Clock House at 20/40 robots 108/104 tasks/h against 138/137.)
+    if (next == waiting.size() || by_age >= cap) break;
+    admit(ctx.robots[waiting[next]], kByAge);
+  }
+  for (RobotId w : waiting) held_[w] = !admitted_[w];
+  place_held(ctx);
+  way_mark_.assign(on_way_.begin(), on_way_.end());
+  for (NodeId v : marked_) on_way_[v] = 0;
+  marked_.clear();
+}
+
+void CorridorAdmission::place_held(const planning::PlanningContext& ctx) {
+  const map::Map& m = *ctx.map;
+  if (dead_for_ != &m) {
+    // Dead-end rows: each node's next node towards the dead end.
+    dead_for_ = &m;
+    deeper_.assign(m.node_count(), -1);
+    for (const map::Corridor& k : m.corridors()) {
+      const bool dead_a = k.end_a == k.nodes.front(), dead_b = k.end_b == k.nodes.back();
+      if (dead_a == dead_b) continue;
+      for (std::size_t i = 0; i + 1 < k.nodes.size(); ++i) {
+        if (dead_b)
+          deeper_[k.nodes[i]] = static_cast<int>(k.nodes[i + 1]);
+        else
+          deeper_[k.nodes[i + 1]] = static_cast<int>(k.nodes[i]);
+      }
+    }
+  }
+  at_node_.assign(m.node_count(), kNoRobot);
+  for (const planning::RobotView& r : ctx.robots) {
+    at_node_[r.at] = r.id;
+    if (r.leaving != kNoNode) at_node_[r.leaving] = r.id;
+  }
+  hold_at_.assign(ctx.robots.size(), kNoNode);
+  for (const planning::RobotView& r : ctx.robots) {
+    if (!held_[r.id] || r.moving()) continue;
+    NodeId v = r.at;
+    for (int d = deeper_[v]; d >= 0; d = deeper_[v]) {
+      const auto next = static_cast<NodeId>(d);
+      if (at_node_[next] != kNoRobot || on_way_[next]) break;
+      v = next;
+    }
+    if (v != r.at) hold_at_[r.id] = v;
+  }
+}
+
+int CorridorAdmission::derived_cap(const map::Map& m) {
+  // Dead-end rows are where extra robots only add waiting (a robot in a row blocks every robot
+  // going deeper). Measured on Clock House (17 rows), seed 1, 60 robots: a cap of 10 (0.6 per
+  // row) kept 128 tasks/h, 15 kept 117, none 58. Maps without dead ends are not metered.
+  int dead_ends = 0;
+  for (const map::Corridor& k : m.corridors())
+    if ((k.end_a == k.nodes.front()) != (k.end_b == k.nodes.back())) ++dead_ends;
+  // Metered only where dead-end rows hold most of the map (not, say, the odd spur off a farm
+  // of open rows: there a small cap starves the open rows).
+  std::size_t in_dead_ends = 0;
+  for (const map::Corridor& k : m.corridors())
+    if ((k.end_a == k.nodes.front()) != (k.end_b == k.nodes.back())) in_dead_ends += k.nodes.size();
+  if (dead_ends == 0 || 2 * in_dead_ends < m.node_count()) return -1;
+  return std::max(2, (dead_ends * 3 + 4) / 5);
+}
+
+}  // namespace mrpp::planners
