@@ -34,6 +34,10 @@
 // Spatial deferral (planning/deferral.hpp) stays on as the fallback for states the model above
 // does not foresee (a new task can make a safe state unsafe: the check cannot know goals not yet
 // given).
+//
+// Admission control (corridor_admission.hpp) meters the fleet: at most a cap of robots, oldest
+// task first, pursue their tasks; the others hold off every admitted robot's way, their goals
+// hidden (BasePlanner::screen) so that deferral and the assignment above see them as parked.
 
 #include <cstdint>
 #include <span>
