@@ -50,6 +50,18 @@ std::vector<ParamSpec> deferral_param_specs(bool reserve_way_default) {
        "a robot sent aside never parks on any waiting robot's way (false: if it must, only off "
        "the deadlocked robots' ways)",
        {}},
+      {"defer_waited_first",
+       ParamType::kBool,
+       "false",
+       "send aside a robot nobody waits for only when no robot waited for can go, and never "
+       "deeper into its own dead-end row",
+       {}},
+      {"priority_age_s",
+       ParamType::kDouble,
+       "0",
+       "s: the robot with the oldest task, once older than this, is planned first with its way "
+       "reserved (0: off)",
+       {}},
       {"reserve_way",
        ParamType::kBool,
        reserve_way_default ? "true" : "false",
@@ -69,6 +81,8 @@ DeferralParams deferral_params_from(const ParamValues& v) {
   p.keep_off_all_ways = v.get_bool("defer_off_all_ways");
   p.root_blocker = v.get_bool("defer_root_blocker");
   p.never_deeper = v.get_bool("defer_never_deeper");
+  p.priority_age_s = v.get_double("priority_age_s");
+  p.waited_first = v.get_bool("defer_waited_first");
   return p;
 }
 
@@ -105,9 +119,10 @@ double DeferralResolver::idle_for(const RobotView& r) const {
   return ctx_->time - r.idle_since;
 }
 
-bool DeferralResolver::deeper_in_own_dead_end(const RobotView& r, NodeId n) const {
+bool DeferralResolver::deeper_in_own_dead_end(const RobotView& r, NodeId n,
+                                              bool never_deeper) const {
   const int row = dead_end_of_[r.at];
-  if (!params_.never_deeper) return false;
+  if (!params_.never_deeper && !never_deeper) return false;
   if (row < 0 || dead_end_of_[n] != row) return false;
   if (r.goal != kNoNode && dead_end_of_[r.goal] == row) return false;
   return dead_end_depth_[n] > dead_end_depth_[r.at];
@@ -148,7 +163,7 @@ std::pair<int, int> DeferralResolver::frees(RobotId r) const {
   return {direct, through};
 }
 
-DeferralResolver::SideNode DeferralResolver::find_side_node(const RobotView& r) {
+DeferralResolver::SideNode DeferralResolver::find_side_node(const RobotView& r, bool never_deeper) {
   // Dijkstra from the robot over its sub-graph through free nodes; the first acceptable node
   // settled is the nearest.
   const map::Map& m = *ctx_->map;
@@ -163,7 +178,7 @@ DeferralResolver::SideNode DeferralResolver::find_side_node(const RobotView& r) 
     if (visited_.contains(u)) continue;
     visited_.insert(u);
     if (u != r.at && !avoid_.contains(u) && goal_owner_[u] == kNoRobot &&
-        !deeper_in_own_dead_end(r, u) && !recently_left(r, u))
+        !deeper_in_own_dead_end(r, u, never_deeper) && !recently_left(r, u))
       return {u, d};
     for (EdgeId e : m.out_edges(u)) {
       const NodeId v = m.edge(e).to;
@@ -281,10 +296,16 @@ void DeferralResolver::resolve(const std::vector<RobotId>& group, DeadlockKind k
         if (d.active) avoid_.insert(d.side);
       }
       for (NodeId x : out.reserved) avoid_.insert(x);
-      const SideNode side = find_side_node(cv);
+      // A robot nobody waits for frees nobody by moving: only when no robot that is waited for
+      // can make way is it sent aside, and never deeper into its own dead-end row (that only
+      // lengthens its way out, and the robots entering behind it trap it for longer).
+      const std::pair<int, int> waited = frees(c);
+      const bool frees_nobody = params_.waited_first && waited.first == 0;
+      const SideNode side = find_side_node(cv, frees_nobody);
       if (side.node == kNoNode) continue;
-      // Without root_blocker, the nearest side node wins.
-      const std::pair<int, int> f = params_.root_blocker ? frees(c) : std::pair<int, int>{0, 0};
+      // Without root_blocker, of the robots that free somebody the nearest side node wins.
+      const std::pair<int, int> f =
+          params_.root_blocker ? waited : std::pair<int, int>{frees_nobody ? 0 : 1, 0};
       if (f > best.frees || (f == best.frees && side.distance < best.side.distance))
         best = {c, side, f};
     }
@@ -399,7 +420,24 @@ void DeferralResolver::resolve_stalls_and_choose_priority(DeferralResult& out) {
   // Not a robot whose goal lies on another candidate's way: parked there after its task it would
   // trap that robot (deeper in a dead-end row, say) for as long again; the other goes first.
   std::erase_if(candidates, [&](const Candidate& c) { return is_deferred(c.id); });
-  if (priority_taken || candidates.empty()) return;
+  if (priority_taken) return;
+  // Aging: the robot with the oldest task, once older than `priority_age_s`, goes first whatever
+  // the stalls, with its way reserved (newcomers must not keep filling the row it must leave).
+  if (params_.priority_age_s > 0.0) {
+    RobotId oldest = kNoRobot;
+    for (RobotId id = 0; id < n; ++id) {
+      const RobotView& r = ctx.robots[id];
+      if (r.goal == kNoNode || r.goal == r.at || is_deferred(id)) continue;
+      if (ctx.time - r.task_start_time < params_.priority_age_s) continue;
+      if (oldest == kNoRobot || r.task_start_time < ctx.robots[oldest].task_start_time) oldest = id;
+    }
+    if (oldest != kNoRobot) {
+      priority_[oldest] = {true, ctx.robots[oldest].task_start_time, true};
+      out.prioritised.push_back(oldest);
+      return;
+    }
+  }
+  if (candidates.empty()) return;
   auto traps_another = [&](RobotId x) {
     for (const Candidate& c : candidates) {
       if (c.id == x) continue;
@@ -453,7 +491,7 @@ void DeferralResolver::route_first(routing::RouteSearch& search, DeferralResult&
     if (auto route = search.shortest(e.at, target, so)) {
       out.reserved.insert(out.reserved.end(), route->nodes.begin(), route->nodes.end());
       out.paths.emplace_back(id, std::move(route->nodes));
-    } else if (!is_deferred(id) && params_.reserve_way) {
+    } else if (!is_deferred(id) && (params_.reserve_way || priority_[id].aged)) {
       // A prioritised robot whose way is held right now waits, but newcomers must not take the
       // free rest of it meanwhile (the holders may still leave it: their own nodes stay free).
       for (NodeId x : desired_route(ctx.robots[id])) {

@@ -3,6 +3,7 @@
 // each robot's desired route is its empty-map shortest route, as BasePlanner gives it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <deque>
 #include <string>
 #include <utility>
@@ -271,6 +272,39 @@ p1---x1---y1---q1---r1
     s.robot(z).at = s.id("x1");
     const DeferralResult r = s.update(resolver, 150.0);
     EXPECT_EQ(s.deferrals(r), (Texts{memory > 0 ? "Z->r1" : "Z->k1"}));
+  }
+}
+
+// Rule: aging. The robot with the oldest task, once older than priority_age_s (1200 s), is
+// planned first, and its way is reserved even with reserve_way off: on Clock House newcomers kept
+// entering the dead-end row a robot had to leave, and its task stayed open for 40 minutes.
+// A at d3 wants h1 (d3 d2 d1 h2 h1), its task given at t = 0; C stands parked at d1, on A's way,
+// and A has only just stopped (no stall yet). B at h3 wants d5, its task given at t = 500. At
+// t = 1300 A's task is 1300 s old, B's 800 s: A goes first. Its way is held (C at d1), so A
+// waits, but the free rest of its way (d2, h2, h1) is reserved: B may not enter the row. At
+// t = 1100 nobody's task is old enough; with priority_age_s = 0 there is no aging at all.
+TEST(Deferral, TheOldestTaskGoesFirstWithItsWayReserved) {
+  for (const auto& [t, age] : {std::pair{1300.0, 1200.0}, {1100.0, 1200.0}, {1300.0, 0.0}}) {
+    SCOPED_TRACE(testing::Message() << "t " << t << " priority_age_s " << age);
+    Scene s(kRow);
+    const RobotId a = s.add({.name = "A", .at = "d3", .goal = "h1", .idle_since = t});
+    s.add({.name = "C", .at = "d1"});
+    const RobotId b = s.add({.name = "B", .at = "h3", .goal = "d5", .idle_since = t});
+    s.robot(b).task_start_time = 500.0;
+    DeferralParams p;
+    p.priority_age_s = age;
+    p.reserve_way = false;  // the registry default
+    DeferralResolver resolver(p);
+    const DeferralResult r = s.update(resolver, t);
+    EXPECT_TRUE(r.deadlocks.empty());
+    const bool aged = age > 0.0 && t - 0.0 >= age;
+    EXPECT_EQ(r.prioritised, aged ? std::vector<RobotId>{a} : std::vector<RobotId>{});
+    EXPECT_EQ(r.effective[a].goal, aged ? kNoNode : s.id("h1"));
+    EXPECT_EQ(r.effective[b].goal, s.id("d5"));
+    std::vector<std::string> reserved;
+    for (NodeId n : r.reserved) reserved.push_back(s.name(n));
+    std::sort(reserved.begin(), reserved.end());
+    EXPECT_EQ(reserved, aged ? (Texts{"d2", "d3", "h1", "h2"}) : Texts{});
   }
 }
 

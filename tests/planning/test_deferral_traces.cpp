@@ -1,5 +1,6 @@
 // Deferral rules checked on traces of real runs: on Clock House and on a generated farm of
-// dead-end rows, FP (space-time) and PBS with 10 and 20 robots for an hour, no deferral may send
+// dead-end rows, FP (space-time) and PBS with 10 and 20 robots for an hour (seeds 1 and 4), and
+// on Riseholme and two more generated dead-end farms FP alone (seed 1), no deferral may send
 // a robot back to a node it was sent away from within 120 s and, with defer_never_deeper on (off
 // by default), deeper into the dead-end row it stands in (unless its goal lies in that row). The
 // trace is read on its own terms: dead-end rows are worked out here from the header's map,
@@ -126,6 +127,27 @@ TEST(DeferralTraces, NeverDeeperNorBackWithin120s) {
       std::make_shared<const mrpp::map::Map>(mrpp::io::read_map(
           std::string(MRPP_DATA_DIR) + "/maps/clockhouse_transportation_rowtagged.tmap2")),
       std::make_shared<const mrpp::map::Map>(mrpp::map::generate_polytunnel(farm))};
+  // More farms of the family, FP only, seed 1: Riseholme, short dead-end rows off one lane,
+  // dead-end rows off two headland lanes (as scripts/farm_family.sh).
+  mrpp::map::PolytunnelParams short_rows;
+  short_rows.name = "deadend-1lane-8x4-short";
+  short_rows.row_ends = mrpp::map::RowEnds::kDeadEnd;
+  short_rows.headland_lanes = 1;
+  short_rows.tunnels = 8;
+  short_rows.rows_per_tunnel = 4;
+  short_rows.nodes_per_row = 12;
+  short_rows.row_length = 30;
+  mrpp::map::PolytunnelParams two_lanes;
+  two_lanes.name = "deadend-2lane-4x6";
+  two_lanes.row_ends = mrpp::map::RowEnds::kDeadEnd;
+  two_lanes.headland_lanes = 2;
+  two_lanes.tunnels = 4;
+  two_lanes.rows_per_tunnel = 6;
+  const std::vector<std::shared_ptr<const mrpp::map::Map>> more_maps{
+      std::make_shared<const mrpp::map::Map>(
+          mrpp::io::read_map(std::string(MRPP_DATA_DIR) + "/maps/riseholme.tmap2")),
+      std::make_shared<const mrpp::map::Map>(mrpp::map::generate_polytunnel(short_rows)),
+      std::make_shared<const mrpp::map::Map>(mrpp::map::generate_polytunnel(two_lanes))};
   struct Run {
     std::shared_ptr<const mrpp::map::Map> map;
     std::string planner;
@@ -140,6 +162,10 @@ TEST(DeferralTraces, NeverDeeperNorBackWithin120s) {
       for (int robots : {10, 20})
         for (std::uint64_t seed : {1, 4})
           for (bool rules : {true, false}) runs.push_back({m, planner, robots, seed, rules, {}});
+  for (const auto& m : more_maps)
+    for (int robots : {10, 20})
+      for (bool rules : {true, false})
+        runs.push_back({m, "fragment-space-time", robots, 1, rules, {}});
   // Two at a time: each run is independent and deterministic.
   auto work = [&](std::size_t first) {
     for (std::size_t i = first; i < runs.size(); i += 2) {

@@ -23,6 +23,12 @@
 //    resumes its task. When none of the deadlock's robots has a side node, the report says so.
 // While deferred, a robot is planned first: its route to the side node is reserved (blocked) for
 // every other robot, so whichever planner runs cannot hand its way to anybody else.
+// Two options, off by default (measured over the farm family, docs/results.md, "Liveness of the
+// Fragment Planner": each shortens the longest tasks on Clock House but costs throughput):
+//  - `waited_first`: a robot nobody waits for frees nobody by moving; it is sent aside only when
+//    no robot that is waited for can go, and never deeper into its own dead-end row;
+//  - aging (`priority_age_s` > 0): the robot with the oldest task, once older than that, is
+//    planned first with its way reserved, so newcomers stop filling the row it must leave.
 // A robot that has stood still for `stall_timeout_s` although nobody stands in its way is
 // starved: the others' routes keep taking its way (prioritised planning with a fixed order does
 // this). It is then planned first the same way, with its route to its goal reserved, until that
@@ -54,6 +60,12 @@ struct DeferralParams {
   /// never_deeper too: measured over the farm family, both cost throughput (docs/planners.md).
   bool root_blocker = false;
   bool never_deeper = false;  ///< never deeper into the robot's own dead-end row (see above)
+  /// The robot with the oldest task, once older than this, is planned first, its way reserved
+  /// (0: off).
+  double priority_age_s = 0.0;
+  /// A robot nobody waits for is sent aside only when no robot waited for can go, and never
+  /// deeper into its own dead-end row: moving it frees nobody.
+  bool waited_first = false;
 };
 
 /// The deferral parameters as registry parameters, shared by every planner that defers (the
@@ -100,6 +112,7 @@ class DeferralResolver {
   struct Priority {
     bool active = false;
     double task_start = 0.0;  // the task it was given priority for
+    bool aged = false;        // given for its task's age: its way is reserved while held
   };
   struct Deferral {
     bool active = false;
@@ -128,11 +141,12 @@ class DeferralResolver {
 
   /// Sends the root blocker among `group` aside and reports the deadlock.
   void resolve(const std::vector<RobotId>& group, DeadlockKind kind, DeferralResult& out);
-  /// The nearest acceptable side node for robot r avoiding `avoid_` (none: node kNoNode).
-  SideNode find_side_node(const RobotView& r);
+  /// The nearest acceptable side node for robot r avoiding `avoid_` (none: node kNoNode);
+  /// `never_deeper`: none deeper in its own dead-end row, whatever `params_.never_deeper` says.
+  SideNode find_side_node(const RobotView& r, bool never_deeper = false);
   /// True when sending r to n would take it deeper into the dead-end row it stands in while its
-  /// goal is not in that row.
-  bool deeper_in_own_dead_end(const RobotView& r, NodeId n) const;
+  /// goal is not in that row (and never_deeper applies: the parameter, or `never_deeper`).
+  bool deeper_in_own_dead_end(const RobotView& r, NodeId n, bool never_deeper) const;
   /// True when r was sent away from n, or from n to where it stands, within memory_s.
   bool recently_left(const RobotView& r, NodeId n) const;
   /// Waiting robots that wait for r: (directly, directly or through others).
