@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "mrpp/planners/corridor_time_windows.hpp"
+
 namespace mrpp::planners {
 
 void CorridorPlanner::build_claim(const planning::RobotView& r, std::vector<NodeId>& claim) {
@@ -110,12 +112,15 @@ void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan)
     }
     committed = commit.size() - 1;
   }
+  // Time window: beyond what it keeps, the robot reserves only what it reaches soon.
+  const std::size_t window =
+      window_prefix(map(), r, std::span<const NodeId>(claim).first(route_len), opt_.horizon_s, 2);
   path_.assign(1, r.at);
   new_grants_.clear();
   grants_needed_.assign(1, 0);
   for (std::size_t k = 1; k < route_len; ++k) {
     const NodeId v = claim[k];
-    if (k > committed && blocked(v)) break;
+    if (k > committed && (k >= window || blocked(v))) break;
     const int c = table_.corridor_of(v);
     const bool have = c < 0 || safety_.holds(r.id, c) ||
                       std::any_of(new_grants_.begin(), new_grants_.end(),
@@ -341,6 +346,12 @@ planning::PlannerInfo corridor_planner_info() {
        "true",
        "dead ends shared by several robots, ordered by the safety check (false: one at a time)",
        {}},
+      {"horizon_s",
+       planning::ParamType::kDouble,
+       "30",
+       "time window (s): robots reserve their way and ask for corridors only as far as they drive "
+       "within it (0: the whole free way)",
+       {}},
   };
   for (auto& d : planning::deferral_param_specs(false)) p.push_back(d);
   return {"corridor", "Corridor",
@@ -353,6 +364,7 @@ planning::PlannerInfo corridor_planner_info() {
             o.aside_nodes = v.get_int("aside_nodes");
             o.wait_off_claims = v.get_bool("wait_off_claims");
             o.share_dead_ends = v.get_bool("share_dead_ends");
+            o.horizon_s = v.get_double("horizon_s");
             return std::make_unique<CorridorPlanner>(o, planning::deferral_params_from(v));
           }};
 }

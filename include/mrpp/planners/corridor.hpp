@@ -144,6 +144,9 @@ struct CorridorOptions {
   bool wait_off_claims = false;
   /// Dead ends shared by several robots (ordered by the safety check) instead of one at a time.
   bool share_dead_ends = true;
+  /// Time window (s): a robot reserves its way, and asks for the corridors on it, only as far as
+  /// it drives within this many seconds (corridor_time_windows.hpp); <= 0: its whole free way.
+  double horizon_s = 30.0;
 };
 
 class CorridorPlanner final : public planning::BasePlanner {
