@@ -25,6 +25,7 @@
 
 #include "mrpp/map/map.hpp"
 #include "mrpp/planners/corridor.hpp"
+#include "mrpp/planners/corridor_time_windows.hpp"
 #include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
@@ -98,11 +99,14 @@ class Scene {
   std::vector<RobotView> robots_;
 };
 
-CorridorPlanner make_planner(bool share_dead_ends = true) {
+// Without a time window (horizon_s 0) unless asked: robots reserve their whole free way, which is
+// what the hand working below follows; the time-window cases set one.
+CorridorPlanner make_planner(bool share_dead_ends = true, double horizon_s = 0.0) {
   DeferralParams d;
   d.enabled = false;  // the cases below are about the corridor rules alone
   CorridorOptions o;
   o.share_dead_ends = share_dead_ends;
+  o.horizon_s = horizon_s;
   return CorridorPlanner(o, d);
 }
 
@@ -287,6 +291,101 @@ TEST(CorridorHandWorked, OppositeDirectionsNeverShareACorridor) {
   std::vector<RobotId> w;
   p.safety().waits_for(d, w);
   EXPECT_EQ(w, (std::vector<RobotId>{a}));
+}
+
+// ---- 3. time windows: a robot going the other way passes while the first is still far ------
+
+// a4 and b3 branch; r1-r2 is a through corridor between them; a1, a2, b1 and e1..e4 are dead
+// ends. Every edge is 7 m (a4-a2, b3-b1: 4 m) at 1 m/s; robots drive 0.8 m/s: 8.75 s per 7 m.
+const char* const kWindow = R"(
+a1-----a4-----r1-----r2-----b3-----e1-----e2-----e3-----e4
+       |                    |
+       a2                   b1
+)";
+
+// D comes from the e-side going west through r1..r2 to a2 (task start 0: planned first); A at a1
+// goes east through it to b1. With a 20 s window:
+//  - D near (at e1: b3 at 8.75 s, r2 at 17.5 s): r2 is inside its window, so D takes r1..r2
+//    westwards and drives to r2 (nobody stands on its claim r2 r1 a4 a2 a4). A reaches a4 at
+//    8.75 s and r1 at 17.5 s, but r1..r2 is held the other way: A is queued there. It would stop
+//    at a4, on D's claim (D waits for A standing there, A for D's grant: a cycle), so it stays.
+//  - D far (at e4: e3 8.75 s, e2 17.5 s, e1 26.25 s): the corridor is beyond its window, so D
+//    drives e3 e2 and asks for nothing more. A takes r1..r2 eastwards and drives a4 r1 (r2 at
+//    26.25 s is beyond its window), completable there (nobody stands on r1 r2 b3 b1 b3; D waits
+//    for A, not A for D): it goes through first.
+//  - D far without a window (horizon_s 0): D reserves its whole free way e3 .. a2, taking
+//    r1..r2 westwards and a4, so A cannot even leave a1.
+TEST(CorridorTimeWindow, OppositeRobotStillOutsideItsWindowLetsTheCorridorGoTheOtherWay) {
+  Scene s(kWindow);
+  const RobotId d = s.add({"D", "e4", "a2", "", 0.0});
+  const RobotId a = s.add({"A", "a1", "b1", "", 1.0});
+  CorridorPlanner p = make_planner(true, 20.0);
+  const Plan plan = p.plan(s.ctx());
+  expect_disjoint(s.ctx(), plan);
+  EXPECT_EQ(s.names(plan.paths[d]), (Names{"e4", "e3", "e2"}));
+  EXPECT_EQ(s.names(plan.paths[a]), (Names{"a1", "a4", "r1"}));
+  const int row = p.table().corridor_of(s.id("r1"));
+  ASSERT_GE(row, 0);
+  EXPECT_FALSE(p.table().exclusive(row));
+  const int east = p.table().step_direction(row, s.id("a4"), s.id("r1"));
+  ASSERT_NE(east, 0);
+  EXPECT_EQ(p.safety().holders(row), (std::vector<RobotId>{a}));
+  EXPECT_EQ(p.safety().direction(a, row), east);
+  EXPECT_TRUE(plan.queues.empty());
+}
+
+TEST(CorridorTimeWindow, OppositeRobotInsideItsWindowKeepsTheCorridorAndTheOtherWaits) {
+  Scene s(kWindow);
+  const RobotId d = s.add({"D", "e1", "a2", "", 0.0});
+  const RobotId a = s.add({"A", "a1", "b1", "", 1.0});
+  CorridorPlanner p = make_planner(true, 20.0);
+  const Plan plan = p.plan(s.ctx());
+  expect_disjoint(s.ctx(), plan);
+  EXPECT_EQ(s.names(plan.paths[d]), (Names{"e1", "b3", "r2"}));
+  EXPECT_TRUE(plan.paths[a].empty());
+  const int row = p.table().corridor_of(s.id("r1"));
+  ASSERT_GE(row, 0);
+  const int east = p.table().step_direction(row, s.id("a4"), s.id("r1"));
+  EXPECT_EQ(p.safety().holders(row), (std::vector<RobotId>{d}));
+  EXPECT_EQ(p.safety().direction(d, row), -east);
+  ASSERT_EQ(plan.queues.size(), 1u);
+  EXPECT_EQ(plan.queues[0].resource, p.table().label(row));
+  EXPECT_EQ(plan.queues[0].robots, (std::vector<RobotId>{a}));
+}
+
+TEST(CorridorTimeWindow, WithoutAWindowTheFarRobotReservesItsWholeWayAndTheOtherWaits) {
+  Scene s(kWindow);
+  const RobotId d = s.add({"D", "e4", "a2", "", 0.0});
+  const RobotId a = s.add({"A", "a1", "b1", "", 1.0});
+  CorridorPlanner p = make_planner(true, 0.0);
+  const Plan plan = p.plan(s.ctx());
+  expect_disjoint(s.ctx(), plan);
+  EXPECT_EQ(s.names(plan.paths[d]), (Names{"e4", "e3", "e2", "e1", "b3", "r2", "r1", "a4", "a2"}));
+  EXPECT_TRUE(plan.paths[a].empty());
+  const int row = p.table().corridor_of(s.id("r1"));
+  EXPECT_EQ(p.safety().holders(row), (std::vector<RobotId>{d}));
+}
+
+// The window counts what is left of the edge a robot is on, and always lets it reserve the next
+// node.
+TEST(CorridorTimeWindow, WindowPrefixTimesTheWayByTheRobotsSpeedAndTheEdgeLimits) {
+  mrpp::test::AsciiMapOptions o;
+  o.specs[mrpp::test::pair_key("r1", "r2")].max_speed = 0.35;  // 7 m at 0.35 m/s: 20 s
+  const Map m = mrpp::test::ascii_map("window", kWindow, o);
+  mrpp::routing::RobotProfile prof;  // 0.8 m/s
+  RobotView r;
+  r.profile = &prof;
+  std::vector<NodeId> way;
+  for (const char* n : {"a1", "a4", "r1", "r2", "b3"}) way.push_back(m.node_id(n));
+  using mrpp::planners::window_prefix;
+  // a4 at 8.75 s, r1 at 17.5 s, r2 at 37.5 s (the slow edge), b3 at 46.25 s.
+  EXPECT_EQ(window_prefix(m, r, way, 20.0, 2), 3u);
+  EXPECT_EQ(window_prefix(m, r, way, 40.0, 2), 4u);
+  EXPECT_EQ(window_prefix(m, r, way, 1.0, 2), 2u);
+  EXPECT_EQ(window_prefix(m, r, way, 0.0, 2), 5u);
+  r.remaining_time = 5.0;  // still 5 s to a1
+  EXPECT_EQ(window_prefix(m, r, way, 20.0, 2), 2u);
+  EXPECT_DOUBLE_EQ(mrpp::planners::step_time(m, r, m.node_id("r1"), m.node_id("r2")), 20.0);
 }
 
 // ---- 3. the safety model against brute force ------------------------------------------------
