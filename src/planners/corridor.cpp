@@ -26,6 +26,22 @@ void CorridorPlanner::build_claim(const planning::RobotView& r, std::vector<Node
     detour = route_for_active(r, &parked_);
     if (detour && detour->nodes.size() > 1) route = detour->nodes;
   }
+  // A robot standing on a wide place (a branching node: headland ladder, junction) a few nodes
+  // ahead is passed where the map has a way round it costing at most pass_slack_m more: that
+  // is what wide places are for.
+  const auto standing_wide = [&](NodeId n) {
+    const RobotId h = holder(n);
+    return h != kNoRobot && h != r.id && !ctx().robots[h].moving() && table_.corridor_of(n) < 0;
+  };
+  if (!detour && opt_.pass_slack_m > 0 && route.size() > 2) {
+    const auto near = static_cast<std::ptrdiff_t>(std::min<std::size_t>(route.size() - 2, 4));
+    if (std::any_of(route.begin() + 1, route.begin() + 1 + near, standing_wide)) {
+      detour = route_for_active(r, &held_by_others(r.id));
+      if (detour && detour->nodes.size() > 1 &&
+          detour->length <= distance_to_goal(r) + opt_.pass_slack_m)
+        route = detour->nodes;
+    }
+  }
   if (route.empty()) {
     claim.push_back(r.at);
     route_len_[r.id] = 1;
@@ -346,6 +362,12 @@ planning::PlannerInfo corridor_planner_info() {
        "true",
        "dead ends shared by several robots, ordered by the safety check (false: one at a time)",
        {}},
+      {"pass_slack_m",
+       planning::ParamType::kDouble,
+       "20",
+       "a robot standing on a branching node a few nodes ahead is driven round when that costs at "
+       "most this many metres more (0: never)",
+       {}},
       {"horizon_s",
        planning::ParamType::kDouble,
        "30",
@@ -365,6 +387,7 @@ planning::PlannerInfo corridor_planner_info() {
             o.wait_off_claims = v.get_bool("wait_off_claims");
             o.share_dead_ends = v.get_bool("share_dead_ends");
             o.horizon_s = v.get_double("horizon_s");
+            o.pass_slack_m = v.get_double("pass_slack_m");
             return std::make_unique<CorridorPlanner>(o, planning::deferral_params_from(v));
           }};
 }

@@ -147,6 +147,9 @@ struct CorridorOptions {
   /// Time window (s): a robot reserves its way, and asks for the corridors on it, only as far as
   /// it drives within this many seconds (corridor_time_windows.hpp); <= 0: its whole free way.
   double horizon_s = 30.0;
+  /// A robot standing on a branching node a few nodes ahead is driven round when the way round
+  /// costs at most this many metres more (0: never).
+  double pass_slack_m = 20.0;
 };
 
 class CorridorPlanner final : public planning::BasePlanner {

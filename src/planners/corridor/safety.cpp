@@ -121,6 +121,9 @@ bool CorridorSafety::compatible(RobotId r, int corridor, int dir) const {
 void CorridorSafety::waits_for(RobotId r, std::vector<RobotId>& out) const {
   out.clear();
   const std::vector<NodeId>& claim = claim_[r];
+  // A robot at the end of its claim needs nothing more: it waits for nobody (as a finished
+  // process in the Banker's algorithm), even where it stands in a corridor others hold.
+  if (claim.size() < 2) return;
   for (std::size_t k = 1; k < claim.size(); ++k) {
     const RobotId j = standing_[claim[k]];
     if (j != kNoRobot && j != r) out.push_back(j);
