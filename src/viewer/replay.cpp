@@ -294,6 +294,19 @@ class TraceChecker {
         robot_list(item, "plan: deadlocks");
       }
     }
+    // Corridor Planner grants and queues: lists of {corridor, direction, robots}.
+    for (const char* key : {"grants", "queues"}) {
+      if (!e.contains(key)) continue;
+      const std::string where = fmt::format("plan: {}", key);
+      const json& g = e[key];
+      if (!g.is_array()) fail(where + " must be a list of {corridor, direction, robots}");
+      for (const json& item : g) {
+        if (!item.is_object()) fail(where + " must be a list of {corridor, direction, robots}");
+        string_field(item, "corridor", where);
+        optional_number(item, "direction", where);
+        robot_list(item, where);
+      }
+    }
     if (e.contains("deferrals")) {
       const json& d = e["deferrals"];
       if (!d.is_object()) fail("plan: \"deferrals\" must map robot names to nodes");

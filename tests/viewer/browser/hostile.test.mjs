@@ -5,7 +5,7 @@
 //     robot names, types and attributes, are script and markup payloads;
 //  2. "strings": a hand-written trace with a payload in every string field of every event type
 //     (header, map, robots, task, depart, arrive, complete, plan with fragments, critical,
-//     deadlocks and deferrals, defer, collision, deadlock, an unknown type, the summary), which
+//     deadlocks, deferrals, grants and queues, defer, collision, deadlock, an unknown type, the summary), which
 //     `mrpp view` accepts since every field has the right type;
 //  3. "everything": the same trace with a payload in every number field too, which `mrpp view`
 //     refuses (a number field holding a string): it is put into the page of (2) directly, to
@@ -97,7 +97,9 @@ function stringsTrace() {
     { type: 'task', t: 0, robot: r[0], goal: n[2], start: n[0], optimal: 6.4 },
     { type: 'depart', t: 0, robot: r[0], from: n[0], to: n[1] },
     { type: 'plan', t: 0.5, fragments: { [r[0]]: [n[0], n[1], n[2]], [r[1]]: [n[3]] }, critical: [n[1]],
-      deadlocks: [{ kind: hostile('kind'), robots: [r[1]] }], deferrals: { [r[1]]: n[2] }, note: hostile('plan') },
+      deadlocks: [{ kind: hostile('kind'), robots: [r[1]] }], deferrals: { [r[1]]: n[2] }, note: hostile('plan'),
+      grants: [{ corridor: hostile('corridor'), direction: 1, robots: [r[0]] }],
+      queues: [{ corridor: hostile('queue'), direction: 0, robots: [r[1]] }] },
     { type: 'defer', t: 1, robot: r[1], to: n[2], why: hostile('defer') },
     { type: 'arrive', t: 4, robot: r[0], node: n[1] },
     { type: 'collision', t: 4, kind: hostile('collision'), robots: [r[0], r[1]] },
@@ -256,6 +258,9 @@ test('a payload in every string field of every event type stays inert', async ()
   assert.ok(seen.text.includes(records[0].robots[1].name), 'payload robot names are shown as text');
   const deadlock = records.find((x) => x.type === 'deadlock');
   assert.ok(seen.text.includes(deadlock.kind), 'payload deadlock kinds are shown as text');
+  const plan = records.find((x) => x.type === 'plan');
+  assert.ok(seen.text.includes(plan.grants[0].corridor), 'payload corridor grants are shown as text');
+  assert.ok(seen.text.includes(plan.queues[0].corridor), 'payload corridor queues are shown as text');
 });
 
 test('a payload in every number field too: mrpp view refuses it, and the page alone stays inert', async () => {
