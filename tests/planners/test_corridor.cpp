@@ -388,6 +388,41 @@ TEST(CorridorTimeWindow, WindowPrefixTimesTheWayByTheRobotsSpeedAndTheEdgeLimits
   EXPECT_DOUBLE_EQ(mrpp::planners::step_time(m, r, m.node_id("r1"), m.node_id("r2")), 20.0);
 }
 
+// ---- 4. passing a robot that stands on a wide place ------------------------------------------
+
+// A ladder: a2, a3, b2 and b3 branch; a1-b1 and a4-b4 are corridors at its ends. Rungs are 2 m,
+// the rest 7 m.
+const char* const kLadder = R"(
+a1-----a2-----a3-----a4
+|      |      |      |
+b1-----b2-----b3-----b4
+)";
+
+// A at a1 -> a3 (14 m along the top); B stands still on the branching node a2 (planned after A).
+// The way round, a1 b1 b2 b3 a3, is 18 m: 4 m more. With pass_slack_m 20 A's claim goes round B
+// (its whole way: no time window here); with pass_slack_m 3 it does not, and a2 being held, A
+// stays.
+TEST(CorridorPassing, ARobotGoesRoundOneStandingOnABranchingNodeWhenTheWayRoundIsShort) {
+  for (const double slack : {20.0, 3.0}) {
+    Scene s(kLadder);
+    const RobotId a = s.add({"A", "a1", "a3", "", 0.0});
+    s.add({"B", "a2", "b4", "", 5.0});
+    DeferralParams d;
+    d.enabled = false;
+    CorridorOptions o;
+    o.horizon_s = 0.0;
+    o.pass_slack_m = slack;
+    CorridorPlanner p(o, d);
+    const Plan plan = p.plan(s.ctx());
+    expect_disjoint(s.ctx(), plan);
+    if (slack > 4.0) {
+      EXPECT_EQ(s.names(plan.paths[a]), (Names{"a1", "b1", "b2", "b3", "a3"})) << slack;
+    } else {
+      EXPECT_TRUE(plan.paths[a].empty()) << slack;
+    }
+  }
+}
+
 // ---- 3. the safety model against brute force ------------------------------------------------
 
 // A random connected map of 7..12 nodes: a random tree with one or two chords, so it has dead

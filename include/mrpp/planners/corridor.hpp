@@ -31,6 +31,8 @@
 // first, then the longest on its task; each robot gets the longest free prefix of its route that
 // the grants and the safety check allow, node-disjoint from the nodes others hold and the paths
 // given before it. That keeps every instance collision-free whatever the safety check decides.
+// The prefix ends where the robot's time window does (horizon_s, corridor_time_windows.hpp): the
+// later parts of its way stay free for others.
 // Spatial deferral (planning/deferral.hpp) stays on as the fallback for states the model above
 // does not foresee (a new task can make a safe state unsafe: the check cannot know goals not yet
 // given).
