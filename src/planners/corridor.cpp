@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "mrpp/planners/corridor_time_windows.hpp"
+
 namespace mrpp::planners {
 
 void CorridorPlanner::build_claim(const planning::RobotView& r, std::vector<NodeId>& claim) {
@@ -23,6 +25,22 @@ void CorridorPlanner::build_claim(const planning::RobotView& r, std::vector<Node
       if (o.id != r.id && !o.moving() && o.goal == kNoNode) parked_.insert(o.at);
     detour = route_for_active(r, &parked_);
     if (detour && detour->nodes.size() > 1) route = detour->nodes;
+  }
+  // A robot standing on a wide place (a branching node: headland ladder, junction) a few nodes
+  // ahead is passed where the map has a way round it costing at most pass_slack_m more: that
+  // is what wide places are for.
+  const auto standing_wide = [&](NodeId n) {
+    const RobotId h = holder(n);
+    return h != kNoRobot && h != r.id && !ctx().robots[h].moving() && table_.corridor_of(n) < 0;
+  };
+  if (!detour && opt_.pass_slack_m > 0 && route.size() > 2) {
+    const auto near = static_cast<std::ptrdiff_t>(std::min<std::size_t>(route.size() - 2, 4));
+    if (std::any_of(route.begin() + 1, route.begin() + 1 + near, standing_wide)) {
+      detour = route_for_active(r, &held_by_others(r.id));
+      if (detour && detour->nodes.size() > 1 &&
+          detour->length <= distance_to_goal(r) + opt_.pass_slack_m)
+        route = detour->nodes;
+    }
   }
   if (route.empty()) {
     claim.push_back(r.at);
@@ -110,12 +128,15 @@ void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan)
     }
     committed = commit.size() - 1;
   }
+  // Time window: beyond what it keeps, the robot reserves only what it reaches soon.
+  const std::size_t window =
+      window_prefix(map(), r, std::span<const NodeId>(claim).first(route_len), opt_.horizon_s, 2);
   path_.assign(1, r.at);
   new_grants_.clear();
   grants_needed_.assign(1, 0);
   for (std::size_t k = 1; k < route_len; ++k) {
     const NodeId v = claim[k];
-    if (k > committed && blocked(v)) break;
+    if (k > committed && (k >= window || blocked(v))) break;
     const int c = table_.corridor_of(v);
     const bool have = c < 0 || safety_.holds(r.id, c) ||
                       std::any_of(new_grants_.begin(), new_grants_.end(),
@@ -364,6 +385,18 @@ planning::PlannerInfo corridor_planner_info() {
        "admission control: at most this many robots pursue their tasks at once, oldest task "
        "first, the others hold where they stand (0: derived from the map; -1: no metering)",
        {}},
+      {"pass_slack_m",
+       planning::ParamType::kDouble,
+       "20",
+       "a robot standing on a branching node a few nodes ahead is driven round when that costs at "
+       "most this many metres more (0: never)",
+       {}},
+      {"horizon_s",
+       planning::ParamType::kDouble,
+       "30",
+       "time window (s): robots reserve their way and ask for corridors only as far as they drive "
+       "within it (0: the whole free way)",
+       {}},
   };
   for (auto& d : planning::deferral_param_specs(false)) p.push_back(d);
   return {"corridor", "Corridor",
@@ -377,6 +410,8 @@ planning::PlannerInfo corridor_planner_info() {
             o.wait_off_claims = v.get_bool("wait_off_claims");
             o.share_dead_ends = v.get_bool("share_dead_ends");
             o.admit_cap = v.get_int("admit_cap");
+            o.horizon_s = v.get_double("horizon_s");
+            o.pass_slack_m = v.get_double("pass_slack_m");
             return std::make_unique<CorridorPlanner>(o, planning::deferral_params_from(v));
           }};
 }

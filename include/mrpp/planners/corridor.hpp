@@ -31,6 +31,8 @@
 // first, then the longest on its task; each robot gets the longest free prefix of its route that
 // the grants and the safety check allow, node-disjoint from the nodes others hold and the paths
 // given before it. That keeps every instance collision-free whatever the safety check decides.
+// The prefix ends where the robot's time window does (horizon_s, corridor_time_windows.hpp): the
+// later parts of its way stay free for others.
 // Spatial deferral (planning/deferral.hpp) stays on as the fallback for states the model above
 // does not foresee (a new task can make a safe state unsafe: the check cannot know goals not yet
 // given).
@@ -152,6 +154,12 @@ struct CorridorOptions {
   /// Admission control (corridor_admission.hpp): at most this many robots pursue their tasks at
   /// once, the others hold; 0: derived from the map; < 0: everyone (no metering).
   int admit_cap = 0;
+  /// Time window (s): a robot reserves its way, and asks for the corridors on it, only as far as
+  /// it drives within this many seconds (corridor_time_windows.hpp); <= 0: its whole free way.
+  double horizon_s = 30.0;
+  /// A robot standing on a branching node a few nodes ahead is driven round when the way round
+  /// costs at most this many metres more (0: never).
+  double pass_slack_m = 20.0;
 };
 
 class CorridorPlanner final : public planning::BasePlanner {
