@@ -74,6 +74,24 @@ def main():
               f"{100 * loss:.1f} % | {100 * delay_share:.2f} % | {100 * other_share:.2f} % | "
               f"{a['late_wait_s']:.0f} s | {a['tasks_lost']} | {a['collisions']} | {flag} |")
 
+    # Pivot: pooled throughput with noise / without, per map and planner, one column per delay
+    # probability of the delay-only runs.
+    def delay_only(label):
+        return label.startswith("delay-p") and all(
+            w not in label for w in ("dwell", "breakdowns", "speed", "pause"))
+    pivot = collections.OrderedDict()
+    for (m, label, p, planner), a in agg.items():
+        if delay_only(label) and a["base"]:
+            pivot.setdefault((m, planner), {})[p] = a["noisy"] / a["base"]
+    ps = sorted({p for cells in pivot.values() for p in cells})
+    if ps:
+        print()
+        print("| map | planner | " + " | ".join(f"p = {p:g}" for p in ps) + " |")
+        print("|---|---|" + "---|" * len(ps))
+        for (m, planner), cells in pivot.items():
+            print(f"| {m} | {planner} | " +
+                  " | ".join(f"{cells[p]:.3f}" if p in cells else "" for p in ps) + " |")
+
     # Figure: delay-only runs (label starts with delay-p and names nothing else but the factor).
     maps = sorted({m for (m, label, p, _) in agg if label.startswith("delay-p")})
     if not maps:
@@ -82,8 +100,7 @@ def main():
     for ax, m in zip(axes[0], maps):
         series = collections.defaultdict(dict)
         for (mm, label, p, planner), a in agg.items():
-            if mm == m and label.startswith("delay-p") and "dwell" not in label and \
-                    "breakdowns" not in label and "speed" not in label:
+            if mm == m and delay_only(label):
                 series[planner][p] = a["ratio"] / a["trials"]
         for planner, pts in sorted(series.items()):
             xs = [0.0] + sorted(pts)

@@ -190,8 +190,11 @@ void add_experiment_command(CLI::App& app) {
         spec, [&](std::size_t done, std::size_t total) { bar.update(done, total); }, &noise);
     const bool any_noise = std::any_of(spec.noise.begin(), spec.noise.end(),
                                        [](const sim::NoiseConfig& n) { return n.enabled(); });
-    std::ostringstream noise_csv;
-    if (any_noise) experiment::write_noise_csv(noise_csv, spec, results, noise);
+    if (any_noise) {  // staged with trials.csv; the aggregation reads only trial files
+      std::ostringstream noise_csv;
+      experiment::write_noise_csv(noise_csv, spec, results, noise);
+      files::write_file(staging.file("noise.csv"), noise_csv.str(), "noise.csv");
+    }
     std::ostringstream csv;
     experiment::write_trials_csv(csv, results);
     files::write_file(staging.file("trials.csv"), csv.str(), "trials.csv");
@@ -200,7 +203,8 @@ void add_experiment_command(CLI::App& app) {
     a.out_dir = out_dir;
     a.plots = !opt->no_plots;
     const experiment::AggregateReport report = experiment::aggregate(a);
-    if (any_noise) files::write_file(out_dir / "noise.csv", noise_csv.str(), "noise.csv");
+    // noise.csv joins the set the aggregation committed, under the same manifest.
+    if (any_noise) files::add_outputs(staging, out_dir, {"noise.csv"});
     cleanup.active = false;
     std::cout << experiment::render_summary_md(report.summary);
     // The advice a fleet-size question needs, last so it is seen without scrolling; summary.md
@@ -212,8 +216,9 @@ void add_experiment_command(CLI::App& app) {
           k.knee_tasks_per_hour, 100.0 * experiment::kKneeFraction, k.best_tasks_per_hour,
           k.best_robots);
     }
-    std::printf("\nwrote %s/{trials.csv,summary.md,summary.json,manifest.json%s}\n",
-                text::one_line(opt->out).c_str(), a.plots ? ",fig_*.png,fig_*.svg" : "");
+    std::printf("\nwrote %s/{trials.csv,summary.md,summary.json,manifest.json%s%s}\n",
+                text::one_line(opt->out).c_str(), any_noise ? ",noise.csv" : "",
+                a.plots ? ",fig_*.png,fig_*.svg" : "");
   });
 }
 

@@ -158,7 +158,12 @@ void add_simulate_command(CLI::App& app) {
     if (!opt->metrics_json.empty()) metrics.emplace(opt->metrics_json, "metrics file");
     const sim::SimulationResult r = sim::run_simulation(c);
     if (metrics) {
-      metrics->stream() << metrics::summary_json(r.metrics, true).dump(2) << "\n";
+      auto j = metrics::summary_json(r.metrics, true);
+      if (c.noise.enabled()) {  // what the noise cost, as the trace summary's "noise" object
+        j["noise"] = sim::noise_json(r.noise);
+        j["noise"]["label"] = c.noise.label();
+      }
+      metrics->stream() << j.dump(2) << "\n";
       metrics->commit();
     }
     if (trace) trace->commit();

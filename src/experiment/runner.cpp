@@ -73,10 +73,14 @@ void validate_spec(const ExperimentSpec& spec) {
     throw ConfigError(fmt::format("experiment: noise level {} is given twice", *l));
 }
 
-TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial,
-                      sim::NoiseMetrics* noise) {
+namespace {
+
+/// One simulation of `trial` under `noise` (not necessarily the trial's own level), unpaired:
+/// throughput_without_noise and throughput_loss are left for pair_with_noise_off.
+TrialResult simulate_trial(const ExperimentSpec& spec, const TrialSpec& trial,
+                           const sim::NoiseConfig& noise, sim::NoiseMetrics* noise_out) {
   sim::SimulationConfig c;
-  c.noise = spec.noise.at(trial.noise);
+  c.noise = noise;
   c.map = spec.map;
   c.fleet = sim::uniform_fleet(trial.robots, spec.speed);
   c.planner = trial.planner;
@@ -90,7 +94,7 @@ TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial,
     t.map += '@';
     t.map += c.noise.label();
   }
-  if (noise) *noise = r.noise;
+  if (noise_out) *noise_out = r.noise;
   t.planner = trial.planner;
   t.robots = trial.robots;
   t.seed = trial.seed;
@@ -114,6 +118,37 @@ TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial,
   t.plan_us_p50 = m.plan_us_p50;
   t.plan_us_p95 = m.plan_us_p95;
   t.wall_s = r.wall_s;
+  t.delay_time_s = r.noise.delay_time_s;
+  t.tasks_lost = r.noise.tasks_lost;
+  t.late_wait_s = r.noise.late_wait_s;
+  t.throughput_without_noise = t.throughput;
+  return t;
+}
+
+/// Sets the loss of a trial against the throughput of the same trial without noise.
+void pair_with_noise_off(TrialResult& t, int throughput_without_noise) {
+  t.throughput_without_noise = throughput_without_noise;
+  t.throughput_loss = throughput_without_noise > 0
+                          ? 1.0 - static_cast<double>(t.throughput) / throughput_without_noise
+                          : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// Index of the grid's noise-off level, if it has one.
+std::optional<std::size_t> noise_off_level(const ExperimentSpec& spec) {
+  for (std::size_t n = 0; n < spec.noise.size(); ++n) {
+    if (!spec.noise[n].enabled()) return n;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+TrialResult run_trial(const ExperimentSpec& spec, const TrialSpec& trial,
+                      sim::NoiseMetrics* noise) {
+  const sim::NoiseConfig& level = spec.noise.at(trial.noise);
+  TrialResult t = simulate_trial(spec, trial, level, noise);
+  // The loss needs the same seed without noise: a second simulation (same task stream).
+  if (level.enabled()) pair_with_noise_off(t, simulate_trial(spec, trial, {}, nullptr).throughput);
   return t;
 }
 
@@ -121,7 +156,15 @@ std::vector<TrialResult> run_experiment(const ExperimentSpec& spec, const TrialP
                                         std::vector<sim::NoiseMetrics>* noise) {
   validate_spec(spec);
   const std::vector<TrialSpec> trials = expand_trials(spec);
-  std::vector<TrialResult> results(trials.size());
+  // Noisy trials are paired with the same (planner, robots, seed) without noise: the grid's own
+  // noise-off level when it has one, else extra runs (jobs past trials.size()), one per cell.
+  const std::optional<std::size_t> off = noise_off_level(spec);
+  const bool any_noise = std::any_of(spec.noise.begin(), spec.noise.end(),
+                                     [](const sim::NoiseConfig& n) { return n.enabled(); });
+  const std::size_t cells = spec.planners.size() * spec.robots.size() * spec.seeds.size();
+  const std::size_t twins = any_noise && !off ? cells : 0;
+  const std::size_t total = trials.size() + twins;
+  std::vector<TrialResult> results(trials.size()), twin_results(twins);
   std::vector<sim::NoiseMetrics> noise_results(trials.size());
   std::atomic<std::size_t> next{0};
   std::size_t done = 0;
@@ -130,13 +173,19 @@ std::vector<TrialResult> run_experiment(const ExperimentSpec& spec, const TrialP
   auto worker = [&] {
     while (true) {
       const std::size_t i = next.fetch_add(1);
-      if (i >= trials.size()) return;
+      if (i >= total) return;
       {
         std::lock_guard lock(mu);
         if (error) return;
       }
       try {
-        results[i] = run_trial(spec, trials[i], &noise_results[i]);
+        if (i < trials.size()) {
+          results[i] =
+              simulate_trial(spec, trials[i], spec.noise[trials[i].noise], &noise_results[i]);
+        } else {  // cell k of the first level: its trial without noise
+          twin_results[i - trials.size()] =
+              simulate_trial(spec, trials[i - trials.size()], {}, nullptr);
+        }
       } catch (...) {
         std::lock_guard lock(mu);
         if (!error) error = std::current_exception();
@@ -144,15 +193,22 @@ std::vector<TrialResult> run_experiment(const ExperimentSpec& spec, const TrialP
       }
       std::lock_guard lock(mu);
       ++done;
-      if (progress) progress(done, trials.size());
+      if (progress) progress(done, total);
     }
   };
-  const int n = std::max(1, std::min<int>(spec.jobs, static_cast<int>(trials.size())));
+  const int n = std::max(1, std::min<int>(spec.jobs, static_cast<int>(total)));
   std::vector<std::thread> pool;
   pool.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  // expand_trials puts the noise level outermost, so cell k of level L is trial L * cells + k.
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    if (!spec.noise[trials[i].noise].enabled()) continue;
+    const std::size_t cell = i % cells;
+    pair_with_noise_off(
+        results[i], off ? results[*off * cells + cell].throughput : twin_results[cell].throughput);
+  }
   if (noise) *noise = std::move(noise_results);
   return results;
 }

@@ -120,9 +120,19 @@ double parse_double(std::string_view s, std::string_view column) {
   return v;
 }
 
+/// A record written before the noise fields existed: the run's values without noise.
+void fill_noise_off(TrialResult& t) {
+  t.throughput_without_noise = t.throughput;
+  t.throughput_loss = 0.0;
+  t.delay_time_s = 0.0;
+  t.tasks_lost = 0;
+  t.late_wait_s = 0.0;
+}
+
+/// Reads the first f.size() fields (kColumnCount, or kTrialFieldsBeforeNoise for an old file).
 TrialResult trial_from_fields(const std::vector<std::string>& f) {
   TrialResult t;
-  for (std::size_t i = 0; i < kColumnCount; ++i) {
+  for (std::size_t i = 0; i < f.size(); ++i) {
     const TrialField& c = kTrialFields[i];
     switch (c.type) {
       case FieldType::kText:
@@ -136,10 +146,12 @@ TrialResult trial_from_fields(const std::vector<std::string>& f) {
         break;
       case FieldType::kNumber:
       case FieldType::kRatio:
+      case FieldType::kSignedRatio:
         t.*c.number = parse_double(f[i], c.name);
         break;
     }
   }
+  if (f.size() < kColumnCount) fill_noise_off(t);
   return t;
 }
 
@@ -234,6 +246,7 @@ double TrialField::value(const TrialResult& t) const {
       return static_cast<double>(t.*seed);
     case FieldType::kNumber:
     case FieldType::kRatio:
+    case FieldType::kSignedRatio:
       return t.*number;
   }
   return std::numeric_limits<double>::quiet_NaN();
@@ -279,6 +292,10 @@ void validate_trial(const TrialResult& t, const std::string& where) {
         if (!std::isnan(t.*f.number) && (!std::isfinite(t.*f.number) || t.*f.number < 0.0))
           fail(fmt::format("{} must be a non-negative number or nan, got {}", f.name, t.*f.number));
         break;
+      case FieldType::kSignedRatio:
+        if (std::isinf(t.*f.number))
+          fail(fmt::format("{} must be a finite number or nan, got {}", f.name, t.*f.number));
+        break;
     }
   }
 }
@@ -310,6 +327,7 @@ void write_trials_csv(std::ostream& out, const std::vector<TrialResult>& trials)
           break;
         case FieldType::kNumber:
         case FieldType::kRatio:
+        case FieldType::kSignedRatio:
           out << format_double(t.*f.number);
           break;
       }
@@ -327,6 +345,7 @@ std::vector<std::pair<TrialResult, int>> read_csv_rows(std::istream& in,
   std::string line;
   int line_no = 0;
   bool header_seen = false;
+  std::size_t columns = kColumnCount;
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -341,8 +360,10 @@ std::vector<std::pair<TrialResult, int>> read_csv_rows(std::istream& in,
     if (!header_seen) {
       // A UTF-8 byte order mark is tolerated on the header.
       if (!fields.empty() && fields[0].rfind("\xEF\xBB\xBF", 0) == 0) fields[0].erase(0, 3);
-      bool ok = fields.size() == kColumnCount;
-      for (std::size_t i = 0; ok && i < kColumnCount; ++i) ok = fields[i] == kTrialColumns[i];
+      // The header of today, or that of before the noise fields (its prefix).
+      columns = fields.size();
+      bool ok = columns == kColumnCount || columns == kTrialFieldsBeforeNoise;
+      for (std::size_t i = 0; ok && i < columns; ++i) ok = fields[i] == kTrialColumns[i];
       if (!ok) {
         throw Error(
             fmt::format("{}: header must be exactly '{}'", where, fmt::join(kTrialColumns, ",")));
@@ -350,9 +371,8 @@ std::vector<std::pair<TrialResult, int>> read_csv_rows(std::istream& in,
       header_seen = true;
       continue;
     }
-    if (fields.size() != kColumnCount) {
-      throw Error(
-          fmt::format("{}: expected {} columns, found {}", where, kColumnCount, fields.size()));
+    if (fields.size() != columns) {
+      throw Error(fmt::format("{}: expected {} columns, found {}", where, columns, fields.size()));
     }
     TrialResult t;
     try {
@@ -394,6 +414,7 @@ void to_json(nlohmann::json& j, const TrialResult& t) {
         j[key] = t.*f.number;
         break;
       case FieldType::kRatio:
+      case FieldType::kSignedRatio:
         j[key] = json_poe(t.*f.number);
         break;
     }
@@ -413,11 +434,15 @@ TrialResult trial_from_json(const nlohmann::json& j, const std::string& source) 
       throw Error(fmt::format("key \"format\" must be \"{}\"", kTrialJsonFormat));
     }
     const int version = json_int(j, "version");
-    if (version != kTrialJsonVersion) {
-      throw Error(fmt::format("unsupported version {} (this mrpp reads version {})", version,
-                              kTrialJsonVersion));
+    if (version != kTrialJsonVersion && version != kTrialJsonVersion - 1) {
+      throw Error(fmt::format("unsupported version {} (this mrpp reads versions {} and {})",
+                              version, kTrialJsonVersion - 1, kTrialJsonVersion));
     }
-    for (const TrialField& f : kTrialFields) {
+    // Version 2 has no noise fields: those trials read as runs without noise.
+    const std::size_t present =
+        version == kTrialJsonVersion ? kColumnCount : kTrialFieldsBeforeNoise;
+    for (std::size_t i = 0; i < present; ++i) {
+      const TrialField& f = kTrialFields[i];
       const std::string key(f.name);
       switch (f.type) {
         case FieldType::kText:
@@ -431,10 +456,12 @@ TrialResult trial_from_json(const nlohmann::json& j, const std::string& source) 
           break;
         case FieldType::kNumber:
         case FieldType::kRatio:
-          t.*f.number = json_double(j, key.c_str(), f.type == FieldType::kRatio);
+        case FieldType::kSignedRatio:
+          t.*f.number = json_double(j, key.c_str(), f.type != FieldType::kNumber);
           break;
       }
     }
+    if (present < kColumnCount) fill_noise_off(t);
   } catch (const Error& e) {
     throw Error(fmt::format("{}: {}", source, e.what()));
   }

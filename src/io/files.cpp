@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -444,23 +445,59 @@ fs::path StagingDir::file(std::string_view name) {
   return p;
 }
 
-void commit_outputs(const StagingDir& staging, const fs::path& out_dir,
-                    const std::vector<std::string>& names) {
+namespace {
+
+nlohmann::json manifest_entry(const std::string& name, const std::string& data) {
+  return {
+      {"name", name}, {"bytes", data.size()}, {"fnv1a64", fmt::format("{:016x}", fnv1a64(data))}};
+}
+
+/// Removes OUT/manifest.json, moves `names` in from `staging` and writes a manifest listing
+/// `kept` and them: a run killed half way leaves no manifest.
+void publish(const StagingDir& staging, const fs::path& out_dir,
+             const std::vector<std::string>& names, nlohmann::json kept) {
   const fs::path manifest = out_dir / kManifestName;
   if (::unlink(manifest.c_str()) != 0 && errno != ENOENT) {
     throw FileError(manifest, "cannot remove the old manifest: " + errno_text(errno));
   }
-  nlohmann::json files = nlohmann::json::array();
   for (const std::string& name : names) {
     const std::string data = read_file(staging.path() / name, "staged output");
     write_file(out_dir / name, data, "output");
-    files.push_back({{"name", name},
-                     {"bytes", data.size()},
-                     {"fnv1a64", fmt::format("{:016x}", fnv1a64(data))}});
+    kept.push_back(manifest_entry(name, data));
   }
   const nlohmann::json j = {
-      {"format", "mrpp-outputs"}, {"version", 1}, {"complete", true}, {"files", files}};
+      {"format", "mrpp-outputs"}, {"version", 1}, {"complete", true}, {"files", kept}};
   write_file(manifest, j.dump(2) + "\n", "manifest");
+}
+
+}  // namespace
+
+void commit_outputs(const StagingDir& staging, const fs::path& out_dir,
+                    const std::vector<std::string>& names) {
+  publish(staging, out_dir, names, nlohmann::json::array());
+}
+
+void add_outputs(const StagingDir& staging, const fs::path& out_dir,
+                 const std::vector<std::string>& names) {
+  const fs::path manifest = out_dir / kManifestName;
+  nlohmann::json old;
+  try {
+    old = nlohmann::json::parse(read_file(manifest, "manifest"));
+  } catch (const nlohmann::json::exception& e) {
+    throw FileError(manifest, std::string("not valid JSON: ") + e.what());
+  }
+  if (!old.is_object() || old.value("format", "") != "mrpp-outputs" || !old.contains("files") ||
+      !old["files"].is_array()) {
+    throw FileError(manifest, "not an mrpp output manifest");
+  }
+  nlohmann::json kept = nlohmann::json::array();
+  for (const auto& f : old["files"]) {
+    const bool replaced =
+        f.is_object() && f.contains("name") && f["name"].is_string() &&
+        std::find(names.begin(), names.end(), f["name"].get<std::string>()) != names.end();
+    if (!replaced) kept.push_back(f);
+  }
+  publish(staging, out_dir, names, std::move(kept));
 }
 
 bool outputs_complete(const fs::path& out_dir, std::string* why) {

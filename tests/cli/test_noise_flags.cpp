@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
+#include "mrpp/experiment/trials.hpp"
+#include "mrpp/io/files.hpp"
 #include "support/mrpp_cli.hpp"
 #include "support/temp_files.hpp"
 
@@ -51,6 +55,29 @@ TEST(NoiseFlags, ExperimentWithADelayAxisWritesNoiseCsv) {
   EXPECT_NE(csv.find(",0.2,pbs,4,1,300,"), std::string::npos) << csv;
   const std::string trials = mrpp::test::read_text(out / "trials.csv");
   EXPECT_NE(trials.find("@delay-p=0.2"), std::string::npos) << trials;
+  // noise.csv is one of the committed set: the manifest names it and its checksum holds.
+  std::string why;
+  EXPECT_TRUE(mrpp::files::outputs_complete(out, &why)) << why;
+  EXPECT_NE(mrpp::test::read_text(out / mrpp::files::kManifestName).find("\"noise.csv\""),
+            std::string::npos);
+  // The trial record carries what the noise cost, paired with the same seed without noise
+  // (both levels have dwell, so the pairs are extra runs).
+  std::istringstream in(trials);
+  const auto rows = mrpp::experiment::read_trials_csv(in, "trials.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  double delay_time = 0.0;
+  for (const auto& t : rows) {
+    if (t.throughput_without_noise > 0) {
+      EXPECT_EQ(t.throughput_loss,
+                1.0 - static_cast<double>(t.throughput) / t.throughput_without_noise);
+    } else {
+      EXPECT_TRUE(std::isnan(t.throughput_loss));
+    }
+    delay_time += t.delay_time_s;
+  }
+  EXPECT_EQ(rows[0].delay_time_s, 0.0);  // the p = 0 level has dwell only
+  EXPECT_GT(delay_time, 0.0);
+  EXPECT_EQ(rows[0].throughput_without_noise, rows[2].throughput_without_noise);  // same cell
 }
 
 }  // namespace

@@ -460,7 +460,12 @@ TEST(Summary, JsonSchemaKeys) {
                                                          "task_p95_s",
                                                          "plan_us_p50",
                                                          "plan_us_p95",
-                                                         "wall_s"}));
+                                                         "wall_s",
+                                                         "throughput_without_noise",
+                                                         "throughput_loss",
+                                                         "delay_time_s",
+                                                         "tasks_lost",
+                                                         "late_wait_s"}));
   EXPECT_EQ(keys(j["groups"][0]["throughput"]),
             (std::set<std::string>{"n", "mean", "sd", "ci95", "min", "max", "median"}));
   ASSERT_EQ(j["table2"].size(), 1u);

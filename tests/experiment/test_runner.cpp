@@ -105,6 +105,64 @@ TEST(Runner, TrialCarriesTheSimulatorsStuckMetrics) {
   EXPECT_GT(stuck_trials, 0) << "no trial ended with a robot stuck: pick a configuration that does";
 }
 
+TEST(Runner, NoisyTrialsArePairedWithTheSameSeedWithoutNoise) {
+  const auto quiet = mrpp::experiment::run_experiment(tiny_spec());
+  for (const auto& t : quiet) {  // without noise the noise fields say so
+    EXPECT_EQ(t.throughput_without_noise, t.throughput);
+    EXPECT_EQ(t.throughput_loss, 0.0);
+    EXPECT_EQ(t.delay_time_s, 0.0);
+    EXPECT_EQ(t.tasks_lost, 0);
+    EXPECT_EQ(t.late_wait_s, 0.0);
+  }
+  // A grid with a noise-off level pairs with it; one without runs the pairs itself. Both must
+  // give the throughput of the grid without noise.
+  mrpp::sim::NoiseConfig rough;
+  rough.delay_p = 0.2;
+  rough.breakdown_rate = 20.0;
+  rough.repair_mean_s = 60.0;
+  mrpp::sim::NoiseConfig dwell;
+  dwell.dwell_s = 10.0;
+  ExperimentSpec with_off = tiny_spec();
+  with_off.noise = {rough, mrpp::sim::NoiseConfig{}};
+  ExperimentSpec without_off = tiny_spec();
+  without_off.noise = {dwell};
+  std::vector<mrpp::sim::NoiseMetrics> metrics;
+  const auto a = mrpp::experiment::run_experiment(with_off, {}, &metrics);
+  const auto b = mrpp::experiment::run_experiment(without_off);
+  ASSERT_EQ(a.size(), 2 * quiet.size());
+  ASSERT_EQ(b.size(), quiet.size());
+  int tasks_lost = 0;
+  double delay_time = 0.0;
+  int changed = 0;
+  for (std::size_t i = 0; i < quiet.size(); ++i) {
+    for (const auto* t : {&a[i], &b[i]}) {
+      EXPECT_EQ(t->throughput_without_noise, quiet[i].throughput) << t->map << " " << i;
+      EXPECT_DOUBLE_EQ(t->throughput_loss,
+                       1.0 - static_cast<double>(t->throughput) / quiet[i].throughput);
+      if (t->throughput != quiet[i].throughput) ++changed;
+    }
+    EXPECT_EQ(a[i].tasks_lost, metrics[i].tasks_lost);
+    EXPECT_EQ(a[i].delay_time_s, metrics[i].delay_time_s);
+    EXPECT_EQ(a[i].late_wait_s, metrics[i].late_wait_s);
+    tasks_lost += a[i].tasks_lost;
+    delay_time += a[i].delay_time_s;
+    EXPECT_EQ(b[i].delay_time_s, 0.0);  // dwell is no delay
+    // The noise-off level of the same grid is the run without noise.
+    EXPECT_EQ(a[quiet.size() + i].throughput, quiet[i].throughput);
+  }
+  EXPECT_GT(tasks_lost, 0);
+  EXPECT_GT(delay_time, 0.0);
+  EXPECT_GT(changed, 0) << "noise changed no throughput: the pairing is not tested";
+  // One trial on its own (mrpp trial) pairs itself the same way.
+  const auto one = mrpp::experiment::run_trial(without_off, {"pp-name", 5, 2, 0});
+  const auto& same = b[1 * 4 + 1 * 2 + 1];  // planners x robots x seeds order
+  ASSERT_EQ(same.planner, "pp-name");
+  ASSERT_EQ(same.robots, 5);
+  ASSERT_EQ(same.seed, 2u);
+  EXPECT_EQ(one.throughput, same.throughput);
+  EXPECT_EQ(one.throughput_without_noise, same.throughput_without_noise);
+}
+
 TEST(Runner, RejectsBadSpecsBeforeRunning) {
   ExperimentSpec s = tiny_spec();
   s.planners = {"no-such-planner"};

@@ -53,6 +53,11 @@ TrialResult sample_trial() {
   t.plan_us_p50 = 212.5;
   t.plan_us_p95 = 1833.0;
   t.wall_s = 12.75;
+  t.throughput_without_noise = 125;
+  t.throughput_loss = 0.056;
+  t.delay_time_s = 310.5;
+  t.tasks_lost = 3;
+  t.late_wait_s = 12.25;
   return t;
 }
 
@@ -82,9 +87,13 @@ const std::string kHeader =
     "map,planner,robots,seed,duration_s,throughput,poe_task,poe_avg,collisions_node,"
     "collisions_edge,collisions_crossing,deadlocks_detected,deadlocks_resolved,longest_stuck_s,"
     "robots_stuck_at_end,longest_task_s,longest_task_x_optimal,oldest_open_task_s,"
-    "tasks_open_over_600s,task_p95_s,plan_us_p50,plan_us_p95,wall_s";
+    "tasks_open_over_600s,task_p95_s,plan_us_p50,plan_us_p95,wall_s,throughput_without_noise,"
+    "throughput_loss,delay_time_s,tasks_lost,late_wait_s";
 const std::string kGoodRow =
-    "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5";
+    "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5,50,0,0,0,0";
+// The header and a row of a trials.csv written before the noise fields.
+const std::string kHeaderBeforeNoise = kHeader.substr(0, kHeader.find(",throughput_without"));
+const std::string kRowBeforeNoise = kGoodRow.substr(0, kGoodRow.find(",50,0,0,0,0"));
 
 std::string csv_error(const std::string& text) {
   std::istringstream in(text);
@@ -112,7 +121,7 @@ TEST(TrialsCsv, HeaderIsTheDocumentedColumnsInOrder) {
   std::ostringstream out;
   write_trials_csv(out, {});
   EXPECT_EQ(out.str(), kHeader + "\n");
-  EXPECT_EQ(kTrialColumns.size(), 23u);
+  EXPECT_EQ(kTrialColumns.size(), 28u);
 }
 
 TEST(TrialsCsv, RoundTripKeepsEveryFieldExactly) {
@@ -142,6 +151,42 @@ TEST(TrialsCsv, RoundTripKeepsEveryFieldExactly) {
       << out.str();
 }
 
+TEST(TrialsCsv, AFileFromBeforeTheNoiseFieldsReadsAsTrialsWithoutNoise) {
+  std::istringstream in(kHeaderBeforeNoise + "\n" + kRowBeforeNoise + "\n");
+  const auto trials = read_trials_csv(in, "old.csv");
+  ASSERT_EQ(trials.size(), 1u);
+  EXPECT_EQ(trials[0].wall_s, 3.5);
+  EXPECT_EQ(trials[0].throughput_without_noise, 50);
+  EXPECT_EQ(trials[0].throughput_loss, 0.0);
+  EXPECT_EQ(trials[0].tasks_lost, 0);
+  // Old and new rows do not mix: the header fixes the column count.
+  EXPECT_EQ(csv_error(kHeaderBeforeNoise + "\n" + kGoodRow + "\n"),
+            "t.csv: line 2: expected 23 columns, found 28");
+  EXPECT_EQ(csv_error(kHeader + "\n" + kRowBeforeNoise + "\n"),
+            "t.csv: line 2: expected 28 columns, found 23");
+}
+
+TEST(TrialsCsv, ThroughputLossMayBeNegativeButNotInfinite) {
+  TrialResult gain = sample_trial();
+  gain.throughput_loss = -0.25;  // noise helped this run
+  std::ostringstream out;
+  write_trials_csv(out, {gain});
+  std::istringstream in(out.str());
+  EXPECT_EQ(read_trials_csv(in, "mem").at(0).throughput_loss, -0.25);
+  EXPECT_NE(
+      csv_error(kHeader + "\n" +
+                "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5,50,"
+                "inf,0,0,0\n")
+          .find("throughput_loss"),
+      std::string::npos);
+  EXPECT_NE(
+      csv_error(kHeader + "\n" +
+                "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5,50,"
+                "0,-1,0,0\n")
+          .find("delay_time_s"),
+      std::string::npos);
+}
+
 TEST(TrialsCsv, AcceptsCrLfBlankLinesAndByteOrderMark) {
   const std::string text =
       "\xEF\xBB\xBF" + kHeader + "\r\n" + kGoodRow + "\r\n\r\n" + kGoodRow + "\r\n";
@@ -168,56 +213,61 @@ TEST(TrialsCsv, EmptyFileIsAnError) {
 
 TEST(TrialsCsv, WrongColumnCountNamesTheLine) {
   EXPECT_EQ(csv_error(kHeader + "\n" + kGoodRow + "\nm,pbs,5,1\n"),
-            "t.csv: line 3: expected 23 columns, found 4");
+            "t.csv: line 3: expected 28 columns, found 4");
   EXPECT_EQ(csv_error(kHeader + "\n" + kGoodRow + ",extra\n"),
-            "t.csv: line 2: expected 23 columns, found 24");
+            "t.csv: line 2: expected 28 columns, found 29");
 }
 
 TEST(TrialsCsv, NonNumbersNameLineAndColumn) {
   auto with = [](const std::string& row) { return kHeader + "\n" + row + "\n"; };
-  EXPECT_EQ(csv_error(with(
-                "m,pbs,5,1,3600,abc,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,abc,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,"
+                           "900,3.5,50,0,0,0,0")),
             "t.csv: line 2: column 'throughput': 'abc' is not an integer");
-  EXPECT_EQ(csv_error(with(
-                "m,pbs,5.5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5.5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,"
+                           "900,3.5,50,0,0,0,0")),
             "t.csv: line 2: column 'robots': '5.5' is not an integer");
-  EXPECT_EQ(csv_error(with(
-                "m,pbs,5,-1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,-1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,"
+                           "900,3.5,50,0,0,0,0")),
             "t.csv: line 2: column 'seed': '-1' is not an unsigned integer");
-  EXPECT_EQ(csv_error(with(
-                "m,pbs,5,1,3600,50,1.2x,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2x,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,"
+                           "900,3.5,50,0,0,0,0")),
             "t.csv: line 2: column 'poe_task': '1.2x' is not a number");
   EXPECT_EQ(
-      csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,")),
+      csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,,50,"
+                     "0,0,0,0")),
       "t.csv: line 2: column 'wall_s': '' is not a number");
   EXPECT_EQ(csv_error(with(
-                "m,pbs,5,1, 3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
+                "m,pbs,5,1, "
+                "3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5,50,0,0,0,0")),
             "t.csv: line 2: column 'duration_s': ' 3600' is not a number");
-  EXPECT_EQ(csv_error(with(
-                "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,1.5,400,2.5,300,1,350.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,1.5,400,2.5,300,1,350.5,200,"
+                           "900,3.5,50,0,0,0,0")),
             "t.csv: line 2: column 'robots_stuck_at_end': '1.5' is not an integer");
   EXPECT_EQ(
-      csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,,400,2.5,300,1,350.5,200,900,3.5")),
+      csv_error(with(
+          "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,,400,2.5,300,1,350.5,200,900,3.5,50,0,0,0,0")),
       "t.csv: line 2: column 'robots_stuck_at_end': '' is not an integer");
 }
 
 TEST(TrialsCsv, OutOfRangeValuesAreErrors) {
   auto with = [](const std::string& row) { return kHeader + "\n" + row + "\n"; };
   EXPECT_EQ(
-      csv_error(with("m,pbs,0,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
+      csv_error(with(
+          "m,pbs,0,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5,50,0,0,0,0")),
       "t.csv: line 2: robots must be >= 1, got 0");
-  EXPECT_EQ(csv_error(with(
-                "m,pbs,5,1,3600,50,1.2,1.1,0,-2,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,-2,0,1,1,10.5,2,400,2.5,300,1,350.5,200,"
+                           "900,3.5,50,0,0,0,0")),
             "t.csv: line 2: collisions_edge must be >= 0, got -2");
-  EXPECT_EQ(csv_error(with(
-                "m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,-1,400,2.5,300,1,350.5,200,900,3.5")),
+  EXPECT_EQ(csv_error(with("m,pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,-1,400,2.5,300,1,350.5,200,"
+                           "900,3.5,50,0,0,0,0")),
             "t.csv: line 2: robots_stuck_at_end must be >= 0, got -1");
-  EXPECT_NE(
-      csv_error(with("m,pbs,5,1,inf,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5"))
-          .find("t.csv: line 2: duration_s must be a positive number"),
-      std::string::npos);
+  EXPECT_NE(csv_error(with("m,pbs,5,1,inf,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,"
+                           "3.5,50,0,0,0,0"))
+                .find("t.csv: line 2: duration_s must be a positive number"),
+            std::string::npos);
   EXPECT_EQ(
-      csv_error(with(",pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5")),
+      csv_error(with(",pbs,5,1,3600,50,1.2,1.1,0,0,0,1,1,10.5,2,400,2.5,300,1,350.5,200,900,3.5,"
+                     "50,0,0,0,0")),
       "t.csv: line 2: map must not be empty");
 }
 
@@ -244,7 +294,7 @@ TEST(TrialJson, KeysAreFormatVersionAndTheCsvColumns) {
   for (auto c : kTrialColumns) expected.insert(std::string(c));
   EXPECT_EQ(keys, expected);
   EXPECT_EQ(j["format"], "mrpp-trial");
-  EXPECT_EQ(j["version"], 2);
+  EXPECT_EQ(j["version"], 3);
   EXPECT_TRUE(j["robots"].is_number_integer());
   EXPECT_TRUE(j["seed"].is_number_unsigned());
   EXPECT_EQ(j["poe_avg"], 1.1523);
@@ -267,6 +317,28 @@ TEST(TrialJson, ExtraKeysAreIgnoredAndIntegersReadAsDoubles) {
   j["runner"] = {{"git", "abc123"}};
   j["duration_s"] = 3600;  // integer in JSON, double in the record
   EXPECT_EQ(trial_from_json(j, "x.json").duration_s, 3600.0);
+}
+
+TEST(TrialJson, VersionTwoHasNoNoiseKeysAndReadsAsATrialWithoutNoise) {
+  nlohmann::json j = sample_trial();
+  for (const char* k :
+       {"throughput_without_noise", "throughput_loss", "delay_time_s", "tasks_lost", "late_wait_s"})
+    j.erase(k);
+  j["version"] = 2;
+  const TrialResult t = trial_from_json(j, "old.json");
+  EXPECT_EQ(t.throughput_without_noise, t.throughput);
+  EXPECT_EQ(t.throughput_loss, 0.0);
+  EXPECT_EQ(t.late_wait_s, 0.0);
+  // Version 3 must have them.
+  j["version"] = 3;
+  EXPECT_THROW(trial_from_json(j, "new.json"), Error);
+  // A loss of a run without tasks without noise is undefined: null.
+  TrialResult u = sample_trial();
+  u.throughput_without_noise = 0;
+  u.throughput_loss = std::numeric_limits<double>::quiet_NaN();
+  const nlohmann::json ju = u;
+  EXPECT_TRUE(ju["throughput_loss"].is_null());
+  expect_equal(trial_from_json(ju, "u.json"), u);
 }
 
 TEST(TrialJson, StrictErrorsNameSourceAndKey) {
@@ -298,7 +370,7 @@ TEST(TrialJson, StrictErrorsNameSourceAndKey) {
   EXPECT_EQ(error(j), "runs/t1.json: key \"format\" must be \"mrpp-trial\"");
   j = sample_trial();
   j["version"] = 1;
-  EXPECT_EQ(error(j), "runs/t1.json: unsupported version 1 (this mrpp reads version 2)");
+  EXPECT_EQ(error(j), "runs/t1.json: unsupported version 1 (this mrpp reads versions 2 and 3)");
   j = sample_trial();
   j["throughput"] = -1;
   EXPECT_EQ(error(j), "runs/t1.json: throughput must be >= 0, got -1");

@@ -228,6 +228,35 @@ TEST(Files, CommittedOutputsCarryAManifest) {
   EXPECT_FALSE(mrpp::files::outputs_complete(out));
 }
 
+TEST(Files, AddedOutputsJoinTheCommittedSet) {
+  TempDir dir("io", "add_outputs");
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out);
+  mrpp::files::StagingDir staging(out, "mrpp-test");
+  // Without a committed set there is nothing to add to.
+  put(staging.file("noise.csv"), "n\n1\n");
+  EXPECT_NE(
+      error_of([&] { mrpp::files::add_outputs(staging, out, {"noise.csv"}); }).find("manifest"),
+      std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "noise.csv"));
+  put(staging.file("trials.csv"), "a,b\n1,2\n");
+  mrpp::files::commit_outputs(staging, out, {"trials.csv"});
+  mrpp::files::add_outputs(staging, out, {"noise.csv"});
+  std::string why;
+  EXPECT_TRUE(mrpp::files::outputs_complete(out, &why)) << why;
+  const std::string manifest = read_text(out / mrpp::files::kManifestName);
+  EXPECT_NE(manifest.find("\"trials.csv\""), std::string::npos) << manifest;
+  EXPECT_NE(manifest.find("\"noise.csv\""), std::string::npos) << manifest;
+  // The manifest checks the added file too; adding it again replaces its entry.
+  put(out / "noise.csv", "changed\n");
+  EXPECT_FALSE(mrpp::files::outputs_complete(out, &why));
+  EXPECT_NE(why.find("noise.csv"), std::string::npos);
+  mrpp::files::add_outputs(staging, out, {"noise.csv"});
+  EXPECT_TRUE(mrpp::files::outputs_complete(out, &why)) << why;
+  const std::string again = read_text(out / mrpp::files::kManifestName);
+  EXPECT_EQ(again.find("\"noise.csv\""), again.rfind("\"noise.csv\"")) << again;
+}
+
 TEST(Files, RunProcessPassesArgumentsVerbatim) {
   // No shell: quotes, spaces, $ and ; in an argument reach the program as they are.
   const std::string tricky = "it's \"$HOME\"; echo pwned `x` \\ *";

@@ -1,8 +1,8 @@
 #pragma once
 // noise.csv: what execution noise cost in each trial of an experiment with a noise axis, one row
-// per trial, beside trials.csv (which keeps its fixed columns). Columns in docs/experiments.md;
-// throughput loss against the same seed without noise is a pairing of these rows
-// (scripts/noise_figure.py).
+// per trial, beside trials.csv (which carries the headline noise fields of the trial record).
+// Columns in docs/noise.md; the throughput loss is against the same seed without noise
+// (run_experiment pairs every noisy trial with one).
 
 #include <iosfwd>
 #include <vector>

@@ -45,17 +45,24 @@ struct TrialResult {
   double plan_us_p50 = 0.0;
   double plan_us_p95 = 0.0;
   double wall_s = 0.0;
+  // What execution noise cost (all 0, and throughput_without_noise == throughput, without noise).
+  int throughput_without_noise = 0;
+  double throughput_loss = 0.0;
+  double delay_time_s = 0.0;
+  int tasks_lost = 0;
+  double late_wait_s = 0.0;
 
   int collisions_total() const { return collisions_node + collisions_edge + collisions_crossing; }
 };
 
 /// How a trial field is stored and what values it may take.
 enum class FieldType {
-  kText,    ///< a non-empty string
-  kCount,   ///< an integer >= 0
-  kSeed,    ///< an unsigned 64-bit integer
-  kNumber,  ///< a finite number >= 0
-  kRatio,   ///< a finite number >= 0, or NaN when undefined ("nan" in CSV, null in JSON)
+  kText,         ///< a non-empty string
+  kCount,        ///< an integer >= 0
+  kSeed,         ///< an unsigned 64-bit integer
+  kNumber,       ///< a finite number >= 0
+  kRatio,        ///< a finite number >= 0, or NaN when undefined ("nan" in CSV, null in JSON)
+  kSignedRatio,  ///< as kRatio, but may be negative (a loss that is a gain)
 };
 
 /// How summarize() combines a field over the trials of one (map, planner, fleet size).
@@ -113,7 +120,7 @@ constexpr TrialField field(std::string_view name, double TrialResult::*m, FieldT
 }  // namespace detail
 
 /// The trial record, in trials.csv column order. docs/experiments.md lists the same table.
-inline constexpr std::array<TrialField, 23> kTrialFields{{
+inline constexpr std::array<TrialField, 28> kTrialFields{{
     detail::field("map", &TrialResult::map, "map name (or file stem)"),
     detail::field("planner", &TrialResult::planner,
                   "planner registry name, e.g. fragment-space-time"),
@@ -170,7 +177,33 @@ inline constexpr std::array<TrialField, 23> kTrialFields{{
                   0),
     detail::field("wall_s", &TrialResult::wall_s, FieldType::kNumber, Aggregation::kSum,
                   "wall-clock time the trial took to simulate, s", "Wall (s)", 1),
+    // Execution noise (docs/noise.md). Last, so that a trials.csv written before them is the
+    // prefix of the header and still reads (as trials without noise).
+    detail::field("throughput_without_noise", &TrialResult::throughput_without_noise,
+                  Aggregation::kSum,
+                  "tasks completed by the same map, planner, fleet and seed with noise off "
+                  "(= throughput for a trial without noise)",
+                  {}),
+    detail::field("throughput_loss", &TrialResult::throughput_loss, FieldType::kSignedRatio,
+                  Aggregation::kMean,
+                  "1 - throughput / throughput_without_noise (negative: a gain; nan when the "
+                  "run without noise completed no task)",
+                  {}, 3),
+    detail::field("delay_time_s", &TrialResult::delay_time_s, FieldType::kNumber, Aggregation::kSum,
+                  "robot-time lost to delays and speed noise: actual - nominal traversal time, "
+                  "summed over robots, s",
+                  {}, 0),
+    detail::field("tasks_lost", &TrialResult::tasks_lost, Aggregation::kSum,
+                  "open tasks of robots that broke down", {}),
+    detail::field("late_wait_s", &TrialResult::late_wait_s, FieldType::kNumber, Aggregation::kSum,
+                  "robot-time with a goal spent waiting because a late robot (overdue on an edge, "
+                  "dwelling or broken) held the way, s",
+                  {}, 0),
 }};
+
+/// How many leading fields a trial record had before the noise fields: a trials.csv with just
+/// those columns, or a version-2 trial JSON, reads as trials without noise.
+inline constexpr std::size_t kTrialFieldsBeforeNoise = 23;
 
 /// The trials.csv header, in column order. Also the keys of the per-trial JSON object.
 inline constexpr std::array<std::string_view, kTrialFields.size()> kTrialColumns = [] {
@@ -184,7 +217,7 @@ const TrialField* find_trial_field(std::string_view name);
 
 /// Value of the "format" key that marks a JSON file as one trial.
 inline constexpr std::string_view kTrialJsonFormat = "mrpp-trial";
-inline constexpr int kTrialJsonVersion = 2;  ///< 2: the task-age fields
+inline constexpr int kTrialJsonVersion = 3;  ///< 2: the task-age fields; 3: the noise fields
 
 /// Writes the header row and one row per trial ("\n" line ends; doubles in shortest round-trip
 /// form). Throws mrpp::Error for a map or planner name holding a line break.

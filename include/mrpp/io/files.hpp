@@ -132,6 +132,13 @@ inline constexpr std::string_view kManifestName = "manifest.json";
 void commit_outputs(const StagingDir& staging, const fs::path& out_dir,
                     const std::vector<std::string>& names);
 
+/// Adds `names` from `staging` to the set commit_outputs committed in `out_dir`, in the same way:
+/// the manifest is removed first, the files are moved in, and a manifest naming the old set and
+/// these (a name already listed is replaced) is written last. Throws FileError, also when
+/// OUT/manifest.json is missing or not a manifest.
+void add_outputs(const StagingDir& staging, const fs::path& out_dir,
+                 const std::vector<std::string>& names);
+
 /// Whether OUT/manifest.json exists and every file it names has its size and checksum; `why`
 /// gets the reason otherwise.
 bool outputs_complete(const fs::path& out_dir, std::string* why = nullptr);
