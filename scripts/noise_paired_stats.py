@@ -58,8 +58,9 @@ def main():
         loss = 1 - noisy / quiet if quiet else float("nan")
         lost = sum(d < 0 for d in diffs)
         gained = sum(d > 0 for d in diffs)
-        print(f"| {m} | {label} | {planner} | {n} | {100 * loss:.1f} % | {mean:+.2f} | {sd:.2f} | "
-              f"[{mean - half:+.2f}, {mean + half:+.2f}] | {lost} / {gained} / {n - lost - gained} |")
+        print(f"| {m} | {label} | {planner} | {n} | {100 * loss:.1f} % | {mean:+.2f} | "
+              f"{sd:.2f} | [{mean - half:+.2f}, {mean + half:+.2f}] | "
+              f"{lost} / {gained} / {n - lost - gained} |")
 
 
 if __name__ == "__main__":

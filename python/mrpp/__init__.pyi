@@ -103,6 +103,7 @@ def simulate(
     params: Optional[Mapping[str, Any]] = None,
     trace: Literal[True],
     trace_timing: bool = False,
+    noise: Optional[Mapping[str, Any]] = None,
 ) -> tuple[dict[str, Any], list[dict[str, Any]]]: ...
 @overload
 def simulate(
@@ -119,6 +120,7 @@ def simulate(
     params: Optional[Mapping[str, Any]] = None,
     trace: Union[None, Literal[False], _Path] = None,
     trace_timing: bool = False,
+    noise: Optional[Mapping[str, Any]] = None,
 ) -> dict[str, Any]: ...
 def experiment(
     map: Union[Map, _Path, None] = None,
@@ -130,6 +132,7 @@ def experiment(
     speed: float = 0.8,
     jobs: Optional[int] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
+    noise: Union[None, Mapping[str, Any], Sequence[Mapping[str, Any]]] = None,
 ) -> list[dict[str, Any]]: ...
 def to_dataframe(trials: Iterable[Mapping[str, Any]]) -> Any: ...
 def trial_fields() -> list[dict[str, str]]: ...

@@ -79,6 +79,44 @@ def _seed(value: Any, what: str = "seed") -> int:
 
 FleetSpec = Union[Sequence[Mapping[str, Any]], PathLike]
 
+# The noise settings by keyword: the CLI's noise options (docs/noise.md), `--delay-p` as
+# ``delay_p``, and the library's scripted failures. Keyword -> NoiseConfig member.
+_NOISE_KEYS = {
+    "delay_p": "delay_p",
+    "delay_factor": "delay_factor",
+    "delay_pause": "delay_pause_s",
+    "speed_noise": "speed_noise",
+    "dwell": "dwell_s",
+    "dwell_random": "dwell_random_s",
+    "breakdown_rate": "breakdown_rate",
+    "repair_time": "repair_mean_s",
+    "permanent_share": "permanent_share",
+}
+
+
+def _noise(noise: Optional[Mapping[str, Any]]) -> Any:
+    config = _core.NoiseConfig()
+    if noise is None:
+        return config
+    if not isinstance(noise, Mapping):
+        raise TypeError(
+            f"noise must be a dict of noise settings or None, not {type(noise).__name__}")
+    for key, value in noise.items():
+        if key == "fail_at":
+            if not isinstance(value, Mapping):
+                raise TypeError("noise: fail_at must be a dict robot name -> time (s)")
+            config.fail_at = {
+                _text(r, "noise: fail_at robot"): _number(t, f"noise: fail_at[{r!r}]")
+                for r, t in value.items()
+            }
+        elif key in _NOISE_KEYS:
+            setattr(config, _NOISE_KEYS[key], _number(value, f"noise: {key}"))
+        else:
+            known = ", ".join(list(_NOISE_KEYS) + ["fail_at"])
+            raise _core.ConfigError(f"noise: unknown setting {key!r} (known: {known})")
+    config.validate()
+    return config
+
 
 def _fleet_choice(
     robots: Optional[int], fleet: Optional[FleetSpec], speed: float, width: float
@@ -119,6 +157,7 @@ def simulate(
     params: Optional[Mapping[str, Any]] = None,
     trace: Union[None, bool, PathLike] = None,
     trace_timing: bool = False,
+    noise: Optional[Mapping[str, Any]] = None,
 ) -> Any:
     """Runs one lifelong simulation (as ``mrpp simulate``) and returns its metrics.
 
@@ -137,10 +176,16 @@ def simulate(
         done, never half-written); True: the trace events come back as a list of dicts.
     trace_timing: record planning compute times in the trace (``--trace-timing``; the trace
         then differs from run to run).
+    noise: execution noise (docs/noise.md), a dict of the CLI's noise options by keyword:
+        ``delay_p``, ``delay_factor``, ``delay_pause``, ``speed_noise``, ``dwell``,
+        ``dwell_random``, ``breakdown_rate``, ``repair_time``, ``permanent_share``, and
+        ``fail_at`` (robot name -> time it fails for good, s). Seeded like the run: the same
+        seed and noise give the same result. None or ``{}``: no noise.
 
     Returns the summary dict ``mrpp simulate --metrics-json`` writes (``throughput``,
     ``poe_task``, ``poe_avg``, ``collisions``, ``plan_calls``, ``plan_wall_us_*``,
-    ``waiting_share``, ``tasks_per_robot``, ...); with ``trace=True`` the pair
+    ``waiting_share``, ``tasks_per_robot``, ...; with noise on, ``noise``: what it cost, the
+    trace summary's noise object plus its ``label``); with ``trace=True`` the pair
     ``(metrics, events)``. Raises :class:`ConfigError` / :class:`UnknownNameError` /
     :class:`MapError` with the CLI's messages. The simulation runs without the GIL, so other
     Python threads (or simulations) run meanwhile.
@@ -158,6 +203,7 @@ def simulate(
         refuse_input(trace_path, [the_map.source, choice.file], "the trace")
     if not isinstance(trace_timing, bool):
         raise TypeError("trace_timing must be True or False")
+    noise_config = _noise(noise)
     metrics_text, trace_bytes = _core.simulate(
         the_map._handle,
         _text(planner, "planner"),
@@ -168,6 +214,7 @@ def simulate(
         given,
         trace is not None and trace is not False,
         trace_timing,
+        noise_config,
     )
     metrics = json.loads(metrics_text)
     if trace_path is not None:
@@ -225,6 +272,7 @@ def experiment(
     speed: float = 0.8,
     jobs: Optional[int] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
+    noise: Union[None, Mapping[str, Any], Sequence[Mapping[str, Any]]] = None,
 ) -> list[dict[str, Any]]:
     """Runs the evaluation grid (as ``mrpp experiment``): every planner x fleet size x seed.
 
@@ -235,8 +283,12 @@ def experiment(
     jobs: trials run at once, on threads without the GIL (default: every core).
     progress: called as ``progress(done, total)`` after each trial (from a worker thread);
         its first exception is raised once the trials are done.
+    noise: execution noise as :func:`simulate` takes it, or a list of such dicts: a grid axis
+        (outermost), as ``--delay-p 0,0.01`` is. A trial with noise has ``map`` "MAP@LABEL" and
+        is paired with the same seed without noise (``throughput_without_noise``,
+        ``throughput_loss``; the grid's noise-off level if it has one, else an extra run).
 
-    Returns one dict per trial, in grid order (planners as given, then fleet size, then seed):
+    Returns one dict per trial, in grid order (noise level, planners as given, fleet size, seed):
     the fields of a trials.csv row (``map``, ``planner``, ``robots``, ``seed``,
     ``throughput``, ``poe_task``, ``poe_avg``, ``collisions_*``, ...; docs/experiments.md) in
     column order; POE values are None for a trial that completed no task. Pass the list to
@@ -250,6 +302,14 @@ def experiment(
         raise TypeError("progress must be callable or None")
     seed_list = [_seed(s, "seeds") for s in _number_list(seeds, "seeds", 0)]
     robot_list = _number_list(robots, "robots", 1, _MAX_ROBOTS)
+    if noise is None or isinstance(noise, Mapping):
+        levels = [_noise(noise)]
+    elif isinstance(noise, Iterable) and not isinstance(noise, (str, bytes)):
+        levels = [_noise(n) for n in noise]
+        if not levels:
+            raise _core.ConfigError("noise: an empty list of noise levels")
+    else:
+        raise TypeError("noise must be a dict, a list of dicts or None")
     text = _core.experiment(
         the_map._handle,
         _planner_list(planners),
@@ -259,6 +319,7 @@ def experiment(
         _number(speed, "speed"),
         jobs,
         progress,
+        levels,
     )
     columns = _core.trial_columns()
     return [_trial_record(t, columns) for t in json.loads(text)]
@@ -266,10 +327,10 @@ def experiment(
 
 def trial_fields() -> list[dict[str, str]]:
     """The fields of a trial record, in trials.csv column order: one dict each with ``name``,
-    ``type`` (text, count, seed, number, ratio), ``aggregation`` (how ``mrpp aggregate`` combines
-    a group's trials: key, mean_ci, mean, sum, max, trials_above_0), ``description`` and
-    ``group_name`` (the key in summary.json's groups). The same table the library writes
-    trials.csv, trial JSON and summaries from."""
+    ``type`` (text, count, seed, number, ratio, signed_ratio: a ratio that may be negative),
+    ``aggregation`` (how ``mrpp aggregate`` combines a group's trials: key, mean_ci, mean, sum,
+    max, trials_above_0), ``description`` and ``group_name`` (the key in summary.json's
+    groups). The same table the library writes trials.csv, trial JSON and summaries from."""
     return json.loads(_core.trial_fields())
 
 

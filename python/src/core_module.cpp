@@ -40,6 +40,7 @@
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/route_search.hpp"
 #include "mrpp/sim/coordinator.hpp"
+#include "mrpp/sim/noise.hpp"
 #include "mrpp/sim/simulator.hpp"
 
 namespace py = pybind11;
@@ -285,8 +286,10 @@ std::vector<sim::RobotSpec> make_fleet(const FleetChoice& f) {
 py::tuple simulate(const MapHandle& map, const std::string& planner, const FleetChoice& fleet,
                    double duration, std::uint64_t seed, double replan_interval,
                    const std::map<std::string, std::string>& params, bool want_trace,
-                   bool trace_timing) {
+                   bool trace_timing, const sim::NoiseConfig& noise) {
+  sim::validate_noise(noise);
   sim::SimulationConfig c;
+  c.noise = noise;
   c.map = map.map;
   c.fleet = make_fleet(fleet);
   c.planner = planner;
@@ -301,7 +304,12 @@ py::tuple simulate(const MapHandle& map, const std::string& planner, const Fleet
   {
     py::gil_scoped_release unlocked;
     const sim::SimulationResult r = sim::run_simulation(c);
-    metrics = metrics::summary_json(r.metrics, true).dump(2);
+    auto j = metrics::summary_json(r.metrics, true);
+    if (noise.enabled()) {  // what the noise cost, as the trace summary's "noise" object
+      j["noise"] = sim::noise_json(r.noise);
+      j["noise"]["label"] = noise.label();
+    }
+    metrics = j.dump(2);
   }
   if (!want_trace) return py::make_tuple(metrics, py::none());
   return py::make_tuple(metrics, py::bytes(std::move(trace).str()));
@@ -414,11 +422,13 @@ class CoordinatorHandle {
 // ---- experiments -----------------------------------------------------------------------------
 
 /// The trials as a JSON array of the per-trial objects (`mrpp trial` files), in grid order.
-std::string experiment(
-    const std::shared_ptr<MapHandle>& map, std::vector<std::string> planners,
-    std::vector<int> robots, std::vector<std::uint64_t> seeds, double duration, double speed,
-    int jobs, const std::optional<std::function<void(std::size_t, std::size_t)>>& progress) {
+std::string experiment(const std::shared_ptr<MapHandle>& map, std::vector<std::string> planners,
+                       std::vector<int> robots, std::vector<std::uint64_t> seeds, double duration,
+                       double speed, int jobs,
+                       const std::optional<std::function<void(std::size_t, std::size_t)>>& progress,
+                       std::vector<sim::NoiseConfig> noise) {
   experiment::ExperimentSpec spec;
+  if (!noise.empty()) spec.noise = std::move(noise);
   spec.map = map->map;
   spec.map_file = map->source;
   spec.planners = std::move(planners);
@@ -466,7 +476,8 @@ std::vector<std::string> trial_columns() {
 /// The trial record's table (experiment::kTrialFields) as JSON text: a list of
 /// {name, type, aggregation, description, group_name}.
 std::string trial_fields() {
-  static constexpr const char* kTypes[] = {"text", "count", "seed", "number", "ratio"};
+  static constexpr const char* kTypes[] = {"text",   "count", "seed",
+                                           "number", "ratio", "signed_ratio"};
   static constexpr const char* kHow[] = {"key", "mean_ci", "mean", "sum", "max", "trials_above_0"};
   nlohmann::json out = nlohmann::json::array();
   for (const auto& f : experiment::kTrialFields) {
@@ -565,9 +576,23 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("text", &FleetChoice::text)
       .def_readwrite("file", &FleetChoice::file)
       .def_readwrite("source", &FleetChoice::source);
+  py::class_<mrpp::sim::NoiseConfig>(m, "NoiseConfig", "Execution noise (sim::NoiseConfig).")
+      .def(py::init<>())
+      .def_readwrite("delay_p", &mrpp::sim::NoiseConfig::delay_p)
+      .def_readwrite("delay_factor", &mrpp::sim::NoiseConfig::delay_factor)
+      .def_readwrite("delay_pause_s", &mrpp::sim::NoiseConfig::delay_pause_s)
+      .def_readwrite("speed_noise", &mrpp::sim::NoiseConfig::speed_noise)
+      .def_readwrite("dwell_s", &mrpp::sim::NoiseConfig::dwell_s)
+      .def_readwrite("dwell_random_s", &mrpp::sim::NoiseConfig::dwell_random_s)
+      .def_readwrite("breakdown_rate", &mrpp::sim::NoiseConfig::breakdown_rate)
+      .def_readwrite("repair_mean_s", &mrpp::sim::NoiseConfig::repair_mean_s)
+      .def_readwrite("permanent_share", &mrpp::sim::NoiseConfig::permanent_share)
+      .def_readwrite("fail_at", &mrpp::sim::NoiseConfig::fail_at)
+      .def("label", &mrpp::sim::NoiseConfig::label)
+      .def("validate", [](const mrpp::sim::NoiseConfig& c) { mrpp::sim::validate_noise(c); });
   m.def("simulate", &mp::simulate, py::arg("map"), py::arg("planner"), py::arg("fleet"),
         py::arg("duration"), py::arg("seed"), py::arg("replan_interval"), py::arg("params"),
-        py::arg("want_trace"), py::arg("trace_timing"));
+        py::arg("want_trace"), py::arg("trace_timing"), py::arg("noise"));
   py::class_<CoordinatorHandle>(m, "Coordinator", "The step API's core (sim::Coordinator).")
       .def(py::init<std::shared_ptr<MapHandle>, const std::string&, const FleetChoice&,
                     const std::map<std::string, std::string>&>(),
@@ -586,7 +611,7 @@ PYBIND11_MODULE(_core, m) {
       .def("state", &CoordinatorHandle::state, py::arg("robot"));
   m.def("experiment", &mp::experiment, py::arg("map"), py::arg("planners"), py::arg("robots"),
         py::arg("seeds"), py::arg("duration"), py::arg("speed"), py::arg("jobs"),
-        py::arg("progress"));
+        py::arg("progress"), py::arg("noise"));
   m.def("trial_columns", &trial_columns, "The trials.csv columns, in order.");
   m.def("trial_fields", &trial_fields, "The trial record's fields as JSON text.");
   m.def("parse_number_list", &mrpp::text::parse_number_list, py::arg("text"), py::arg("what"),

@@ -28,7 +28,7 @@ def test_experiment_trials_are_mrpp_trial_s(tmp_path):
         cli("trial", "--map", CLOCKHOUSE, "--planner", p, "--robots", r, "--seed", s,
             "--duration", 600, "--speed", 0.7, "--out", out)
         ref = json.loads(out.read_text())
-        assert (ref.pop("format"), ref.pop("version")) == ("mrpp-trial", 2)
+        assert (ref.pop("format"), ref.pop("version")) == ("mrpp-trial", 3)
         assert untimed(t) == untimed(ref)
         assert set(t) == set(ref)
     # The records' keys are the trials.csv columns, in order.
@@ -147,7 +147,7 @@ def test_trial_fields_are_the_columns_and_the_documented_table():
     fields = mrpp.trial_fields()
     assert [f["name"] for f in fields] == mrpp._core.trial_columns()
     for f in fields:
-        assert f["type"] in {"text", "count", "seed", "number", "ratio"}
+        assert f["type"] in {"text", "count", "seed", "number", "ratio", "signed_ratio"}
         assert f["aggregation"] in {"key", "mean_ci", "mean", "sum", "max", "trials_above_0"}
         assert f["description"]
     by_name = {f["name"]: f for f in fields}
