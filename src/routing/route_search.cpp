@@ -5,10 +5,13 @@
 
 namespace mrpp::routing {
 
-RouteSearch::RouteSearch(const map::Map& m) : map_(&m), labels_(m.node_count()) {}
+RouteSearch::RouteSearch(const map::Map& m)
+    : map_(&m), labels_(m.node_count()), closed_(m.node_count(), 0) {}
 
-RouteSearch::Continuation RouteSearch::continuation(NodeId prev, NodeId cur,
-                                                    const SearchOptions& options) const {
+// Inlined: the corridor walk calls it at every step, and the call itself cost a measurable
+// share of the search.
+[[gnu::always_inline]] inline RouteSearch::Continuation RouteSearch::continuation(
+    NodeId prev, NodeId cur, const SearchOptions& options) const {
   Continuation c;
   for (const map::Arc& arc : map_->arcs(cur)) {
     if (arc.to == prev) continue;
@@ -28,7 +31,8 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
   if (options.touched) options.touched->assign((m.node_count() + 63) / 64, 0);
   if (goal != start && blocked(goal, options)) return std::nullopt;
   if (++generation_ == 0) {
-    for (Label& l : labels_) l.seen = l.closed = 0;
+    for (Label& l : labels_) l.seen = 0;
+    std::fill(closed_.begin(), closed_.end(), 0);
     generation_ = 1;
   }
   const bool by_time = options.metric == CostMetric::kTime;
@@ -53,7 +57,7 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     return a.node > b.node;
   };
   heap_.clear();
-  labels_[start] = {0.0, kNoNode, kNoNode, kNoNode, generation_, 0};
+  labels_[start] = {0.0, kNoNode, kNoNode, kNoNode, generation_};
   heap_.push_back({h(start), 0.0, start});
   bool found = false;
   while (!heap_.empty()) {
@@ -62,8 +66,8 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     heap_.pop_back();
     const NodeId u = item.node;
     Label& lu = labels_[u];
-    if (lu.closed == generation_ || item.g > lu.g) continue;
-    lu.closed = generation_;
+    if (closed_[u] == generation_ || item.g > lu.g) continue;
+    closed_[u] = generation_;
     ++expanded_;
     if (u == goal) {
       found = true;
@@ -84,7 +88,7 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       double ng = item.g + cost_of(arc);
       bool keep = true;
       for (std::size_t steps = 0;; ++steps) {
-        if (labels_[cur].closed == generation_ || steps > m.node_count()) {
+        if (closed_[cur] == generation_ || steps > m.node_count()) {
           keep = false;
           break;
         }
@@ -102,7 +106,7 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       if (!keep) continue;
       Label& lv = labels_[cur];
       if (lv.seen != generation_ || ng < lv.g) {
-        lv = {ng, u, arc.to, prev, generation_, 0};
+        lv = {ng, u, arc.to, prev, generation_};
         heap_.push_back({ng + h(cur), ng, cur});
         std::push_heap(heap_.begin(), heap_.end(), worse);
       }

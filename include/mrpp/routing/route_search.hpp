@@ -61,14 +61,14 @@ class RouteSearch {
  private:
   const map::Map* map_;
   // One record per node, packed for the hot loop: g and parent are valid only where
-  // seen == generation_, and the node is closed where closed == generation_.
+  // seen == generation_. The node is closed where closed_[node] == generation_: kept apart, as
+  // the corridor walk reads it at every step and a dense array of stamps stays in cache.
   struct Label {
     double g = 0.0;
     NodeId parent = kNoNode;      ///< the label this node's way was walked from
     NodeId first_step = kNoNode;  ///< the first node of that way after the parent
     NodeId pred = kNoNode;        ///< the node just before this one on that way
     std::uint32_t seen = 0;
-    std::uint32_t closed = 0;
   };
   /// The arcs a route entering `cur` from `prev` may take next: allowed, to unblocked nodes, not
   /// straight back. `arc` is the first of them; `count` stops at 2.
@@ -85,6 +85,7 @@ class RouteSearch {
   std::vector<NodeId> segment_;
   std::size_t skipped_ = 0;
   std::vector<Label> labels_;
+  std::vector<std::uint32_t> closed_;
   std::uint32_t generation_ = 0;
   struct QueueItem {
     double f, g;
