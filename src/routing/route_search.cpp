@@ -50,20 +50,55 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     const double dx = a.x - gp.x, dy = a.y - gp.y;  // sqrt, not hypot: this is the hot loop
     return std::max(std::sqrt(dx * dx + dy * dy), landmarks.lower_bound(n, goal_row)) / h_speed;
   };
-  // Min-heap on f, ties broken by larger g (deeper first), then node id: deterministic.
+  // Min-heap on f, ties broken by larger g (deeper first), then node id: a strict total order,
+  // so the order of pops (and so the route) does not depend on how the heap is laid out.
   auto worse = [](const QueueItem& a, const QueueItem& b) {
     if (a.f != b.f) return a.f > b.f;
     if (a.g != b.g) return a.g < b.g;
     return a.node > b.node;
   };
+  // A 4-ary heap: half the depth of a binary one, and a node's children share a cache line or
+  // two, which measured faster than std::push_heap / std::pop_heap here.
+  auto push = [&](const QueueItem& item) {
+    std::size_t i = heap_.size();
+    heap_.push_back(item);
+    while (i > 0) {
+      const std::size_t parent = (i - 1) / 4;
+      if (!worse(heap_[parent], item)) break;
+      heap_[i] = heap_[parent];
+      i = parent;
+    }
+    heap_[i] = item;
+  };
+  auto pop = [&] {
+    const QueueItem top = heap_.front();
+    const QueueItem last = heap_.back();
+    heap_.pop_back();
+    const std::size_t n = heap_.size();
+    if (n > 0) {
+      std::size_t i = 0;
+      for (;;) {
+        const std::size_t first = 4 * i + 1;
+        if (first >= n) break;
+        std::size_t best = first;
+        const std::size_t end = std::min(first + 4, n);
+        for (std::size_t c = first + 1; c < end; ++c) {
+          if (worse(heap_[best], heap_[c])) best = c;
+        }
+        if (!worse(last, heap_[best])) break;
+        heap_[i] = heap_[best];
+        i = best;
+      }
+      heap_[i] = last;
+    }
+    return top;
+  };
   heap_.clear();
   labels_[start] = {0.0, kNoNode, kNoNode, kNoNode, generation_};
-  heap_.push_back({h(start), 0.0, start});
+  push({h(start), 0.0, start});
   bool found = false;
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), worse);
-    const QueueItem item = heap_.back();
-    heap_.pop_back();
+    const QueueItem item = pop();
     const NodeId u = item.node;
     Label& lu = labels_[u];
     if (closed_[u] == generation_ || item.g > lu.g) continue;
@@ -107,8 +142,7 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       Label& lv = labels_[cur];
       if (lv.seen != generation_ || ng < lv.g) {
         lv = {ng, u, arc.to, prev, generation_};
-        heap_.push_back({ng + h(cur), ng, cur});
-        std::push_heap(heap_.begin(), heap_.end(), worse);
+        push({ng + h(cur), ng, cur});
       }
     }
   }
