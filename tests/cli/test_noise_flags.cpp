@@ -75,9 +75,18 @@ TEST(NoiseFlags, ExperimentWithADelayAxisWritesNoiseCsv) {
     }
     delay_time += t.delay_time_s;
   }
-  EXPECT_EQ(rows[0].delay_time_s, 0.0);  // the p = 0 level has dwell only
   EXPECT_GT(delay_time, 0.0);
-  EXPECT_EQ(rows[0].throughput_without_noise, rows[2].throughput_without_noise);  // same cell
+  // Rows come sorted by map label, so find the levels by name rather than by position.
+  for (const auto& t : rows) {
+    if (t.map.find("delay-p") == std::string::npos) {
+      EXPECT_EQ(t.delay_time_s, 0.0) << t.map;  // the p = 0 level has dwell only
+    }
+    for (const auto& u : rows) {  // a planner's cell has one pair, whatever the noise level
+      if (u.planner == t.planner) {
+        EXPECT_EQ(u.throughput_without_noise, t.throughput_without_noise);
+      }
+    }
+  }
 }
 
 }  // namespace
