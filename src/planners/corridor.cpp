@@ -319,42 +319,34 @@ void CorridorPlanner::report(planning::Plan& plan) const {
 }
 
 planning::PlannerInfo corridor_planner_info() {
-  std::vector<planning::ParamSpec> p = {
-      {"stop_candidates",
-       planning::ParamType::kInt,
-       "12",
-       "stopping places tried back from the furthest free node before a robot waits where it is",
-       {}},
-      {"aside_nodes",
-       planning::ParamType::kInt,
-       "64",
-       "nodes searched for a place to step aside to when a robot stands in a cycle of waiting "
-       "(0: never step aside)",
-       {}},
-      {"wait_off_claims",
-       planning::ParamType::kBool,
-       "false",
-       "robots stop only where no other robot's claim passes (but at their goal or in a convoy)",
-       {}},
-      {"share_dead_ends",
-       planning::ParamType::kBool,
-       "true",
-       "dead ends shared by several robots, ordered by the safety check (false: one at a time)",
-       {}},
+  struct S {
+    CorridorOptions corridor;
+    planning::DeferralParams deferral = planning::registry_deferral_defaults();
   };
-  for (auto& d : planning::deferral_param_specs(false)) p.push_back(d);
-  return {"corridor", "Corridor",
-          "corridors granted as directed blocks (convoys, dead ends one at a time) with a "
-          "Banker's safety check before every grant and stop (beyond the paper; prioritised "
-          "assignment as in paper Alg. PrioritisedPlanner)",
-          std::move(p), [](const planning::ParamValues& v) -> std::unique_ptr<planning::Planner> {
-            CorridorOptions o;
-            o.stop_candidates = v.get_int("stop_candidates");
-            o.aside_nodes = v.get_int("aside_nodes");
-            o.wait_off_claims = v.get_bool("wait_off_claims");
-            o.share_dead_ends = v.get_bool("share_dead_ends");
-            return std::make_unique<CorridorPlanner>(o, planning::deferral_params_from(v));
-          }};
+  planning::ParamDeclarations<S> p;
+  p.declare_int(
+       "stop_candidates", [](S& s) -> int& { return s.corridor.stop_candidates; },
+       "stopping places tried back from the furthest free node before a robot waits where it is")
+      .declare_int(
+          "aside_nodes", [](S& s) -> int& { return s.corridor.aside_nodes; },
+          "nodes searched for a place to step aside to when a robot stands in a cycle of waiting "
+          "(0: never step aside)")
+      .declare_bool(
+          "wait_off_claims", [](S& s) -> bool& { return s.corridor.wait_off_claims; },
+          "robots stop only where no other robot's claim passes (but at their goal or in a convoy)")
+      .declare_bool(
+          "share_dead_ends", [](S& s) -> bool& { return s.corridor.share_dead_ends; },
+          "dead ends shared by several robots, ordered by the safety check (false: one at a time)")
+      .include(planning::deferral_declarations(),
+               [](S& s) -> planning::DeferralParams& { return s.deferral; });
+  return planning::declare_planner<S>(
+      "corridor", "Corridor",
+      "corridors granted as directed blocks (convoys, dead ends one at a time) with a "
+      "Banker's safety check before every grant and stop (beyond the paper; prioritised "
+      "assignment as in paper Alg. PrioritisedPlanner)",
+      p, [](const S& s) -> std::unique_ptr<planning::Planner> {
+        return std::make_unique<CorridorPlanner>(s.corridor, s.deferral);
+      });
 }
 
 }  // namespace mrpp::planners

@@ -166,52 +166,52 @@ const std::vector<std::vector<std::vector<NodeId>>>& FragmentPlanner::last_fragm
 
 namespace {
 
-std::vector<planning::ParamSpec> fragment_params() {
-  std::vector<planning::ParamSpec> p = {
-      {"own_goal",
-       planning::ParamType::kChoice,
-       "critical",
-       "a robot's own goal: a critical point like any other (paper) or owned by that robot",
-       {"critical", "owned"}},
-      {"pass",
-       planning::ParamType::kChoice,
-       "none",
-       "after winning a critical point a robot may take later unclaimed ones: not at all "
-       "(paper), to the end of that corridor, or along its whole route (earlier code)",
-       {"none", "corridor", "route"}},
-  };
-  for (auto& d : planning::deferral_param_specs()) p.push_back(d);
-  return p;
-}
+struct FragmentSettings {
+  FragmentOptions fragment;
+  planning::DeferralParams deferral = planning::registry_deferral_defaults();
+};
 
 template <FragmentMetric M>
-std::unique_ptr<planning::Planner> make_fragment(const planning::ParamValues& v) {
-  FragmentOptions o;
-  o.metric = M;
-  o.own_goal_owned = v.get_choice("own_goal") == "owned";
-  const std::string& pass = v.get_choice("pass");
-  o.pass = pass == "none"    ? PassRule::kNone
-           : pass == "route" ? PassRule::kRoute
-                             : PassRule::kCorridor;
-  return std::make_unique<FragmentPlanner>(
-      M == FragmentMetric::kTime ? "fragment-space-time" : "fragment-space-only", o,
-      planning::deferral_params_from(v));
+planning::PlannerInfo fragment_info(const char* name, const char* label, const char* what) {
+  using S = FragmentSettings;
+  S defaults;
+  defaults.fragment.metric = M;
+  planning::ParamDeclarations<S> params(defaults);
+  params
+      .template declare_choice<bool>(
+          "own_goal", [](S& s) -> bool& { return s.fragment.own_goal_owned; },
+          {{"critical", false}, {"owned", true}},
+          "a robot's own goal: a critical point like any other (paper) or owned by that robot")
+      .template declare_choice<PassRule>(
+          "pass", [](S& s) -> PassRule& { return s.fragment.pass; },
+          {{"none", PassRule::kNone},
+           {"corridor", PassRule::kCorridor},
+           {"route", PassRule::kRoute}},
+          "after winning a critical point a robot may take later unclaimed ones: not at all "
+          "(paper), to the end of that corridor, or along its whole route (earlier code)")
+      .include(planning::deferral_declarations(),
+               [](S& s) -> planning::DeferralParams& { return s.deferral; });
+  return planning::declare_planner<S>(
+      name, label, what, params,
+      [name = std::string(name)](const S& s) -> std::unique_ptr<planning::Planner> {
+        return std::make_unique<FragmentPlanner>(name, s.fragment, s.deferral);
+      });
 }
 
 }  // namespace
 
 planning::PlannerInfo fragment_space_only_planner_info() {
-  return {"fragment-space-only", "FP (space-only)",
-          "Fragment Planner, critical points to the robot nearest by route distance (paper "
-          "Algs. FindRoutes, GetCriticalPoints, AssignFragments)",
-          fragment_params(), &make_fragment<FragmentMetric::kDistance>};
+  return fragment_info<FragmentMetric::kDistance>(
+      "fragment-space-only", "FP (space-only)",
+      "Fragment Planner, critical points to the robot nearest by route distance (paper "
+      "Algs. FindRoutes, GetCriticalPoints, AssignFragments)");
 }
 
 planning::PlannerInfo fragment_space_time_planner_info() {
-  return {"fragment-space-time", "FP (space-time)",
-          "Fragment Planner, critical points to the robot that arrives first given edge speed "
-          "limits and robot speeds (paper Algs. FindRoutes, GetCriticalPoints, AssignFragments)",
-          fragment_params(), &make_fragment<FragmentMetric::kTime>};
+  return fragment_info<FragmentMetric::kTime>(
+      "fragment-space-time", "FP (space-time)",
+      "Fragment Planner, critical points to the robot that arrives first given edge speed "
+      "limits and robot speeds (paper Algs. FindRoutes, GetCriticalPoints, AssignFragments)");
 }
 
 }  // namespace mrpp::planners

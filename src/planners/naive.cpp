@@ -13,14 +13,15 @@ void NaivePlanner::plan_core(const planning::PlanningContext& ctx, planning::Pla
 }
 
 planning::PlannerInfo naive_planner_info() {
-  return {"naive",
-          "Naive",
-          "each robot its own optimal route, ignoring the others (paper Alg. NaivePlanner; "
-          "collides; throughput upper bound)",
-          {},
-          [](const planning::ParamValues&) -> std::unique_ptr<planning::Planner> {
-            return std::make_unique<NaivePlanner>();
-          }};
+  struct NoSettings {};
+  return planning::declare_planner<NoSettings>(
+      "naive", "Naive",
+      "each robot its own optimal route, ignoring the others (paper Alg. NaivePlanner; "
+      "collides; throughput upper bound)",
+      planning::ParamDeclarations<NoSettings>{},
+      [](const NoSettings&) -> std::unique_ptr<planning::Planner> {
+        return std::make_unique<NaivePlanner>();
+      });
 }
 
 }  // namespace mrpp::planners

@@ -428,31 +428,31 @@ void PbsPlanner::Search::run(PbsPlanner& planner, const planning::PlanningContex
 }
 
 planning::PlannerInfo pbs_planner_info() {
-  std::vector<planning::ParamSpec> params = {
-      {"max_attempts",
-       planning::ParamType::kInt,
-       std::to_string(PbsParams{}.max_attempts),
-       "rule sets tested per planning instance (>= 1); see docs/planners.md for the measurement "
-       "behind the default",
-       {}},
-      {"search",
-       planning::ParamType::kChoice,
-       "fifo",
-       "order of testing queued rule sets: fifo (breadth-first, the paper's algorithm) or lifo "
-       "(depth-first, the paper's prose and Ma et al.)",
-       {"fifo", "lifo"}},
+  struct Settings {
+    PbsParams pbs;
+    planning::DeferralParams deferral = planning::registry_deferral_defaults();
   };
-  for (planning::ParamSpec& s : planning::deferral_param_specs()) params.push_back(std::move(s));
-  return {"pbs", "PBS",
-          "priority-based search over pairwise rules, first-in first-out (paper Alg. PBSPlanner, "
-          "after Ma et al. 2019)",
-          std::move(params),
-          [](const planning::ParamValues& v) -> std::unique_ptr<planning::Planner> {
-            PbsParams p;
-            p.max_attempts = v.get_int("max_attempts");
-            p.search = v.get_choice("search") == "lifo" ? PbsSearch::kLifo : PbsSearch::kFifo;
-            return std::make_unique<PbsPlanner>(p, planning::deferral_params_from(v));
-          }};
+  planning::ParamDeclarations<Settings> params;
+  params
+      .declare_int(
+          "max_attempts", [](Settings& s) -> int& { return s.pbs.max_attempts; },
+          "rule sets tested per planning instance; see docs/planners.md for the measurement "
+          "behind the default",
+          1)
+      .declare_choice<PbsSearch>(
+          "search", [](Settings& s) -> PbsSearch& { return s.pbs.search; },
+          {{"fifo", PbsSearch::kFifo}, {"lifo", PbsSearch::kLifo}},
+          "order of testing queued rule sets: fifo (breadth-first, the paper's algorithm) or lifo "
+          "(depth-first, the paper's prose and Ma et al.)")
+      .include(planning::deferral_declarations(),
+               [](Settings& s) -> planning::DeferralParams& { return s.deferral; });
+  return planning::declare_planner<Settings>(
+      "pbs", "PBS",
+      "priority-based search over pairwise rules, first-in first-out (paper Alg. PBSPlanner, "
+      "after Ma et al. 2019)",
+      params, [](const Settings& s) -> std::unique_ptr<planning::Planner> {
+        return std::make_unique<PbsPlanner>(s.pbs, s.deferral);
+      });
 }
 
 }  // namespace mrpp::planners

@@ -22,22 +22,18 @@ void PrioritisedPlanner::plan_core(const planning::PlanningContext& ctx, plannin
 
 namespace {
 
-std::vector<planning::ParamSpec> pp_params() {
-  // reserve_way off: measured on Clock House, it doubles PP's runs that end with a robot stuck.
-  return planning::deferral_param_specs(false);
-}
-
 template <planning::Heuristic H>
 planning::PlannerInfo pp_info(const char* name, const char* label, const char* what) {
-  return {name, label,
-          std::string("prioritised planning, ") + what + " (paper Alg. PrioritisedPlanner)",
-          pp_params(), [](const planning::ParamValues& v) -> std::unique_ptr<planning::Planner> {
-            // The registry name is recovered from the heuristic: one factory per heuristic.
-            const char* n = H == planning::Heuristic::kName           ? "pp-name"
-                            : H == planning::Heuristic::kClosestFirst ? "pp-shortest-route"
-                                                                      : "pp-task-start";
-            return std::make_unique<PrioritisedPlanner>(n, H, planning::deferral_params_from(v));
-          }};
+  using planning::DeferralParams;
+  planning::ParamDeclarations<DeferralParams> params(planning::registry_deferral_defaults());
+  params.include(planning::deferral_declarations(),
+                 [](DeferralParams& d) -> DeferralParams& { return d; });
+  return planning::declare_planner<DeferralParams>(
+      name, label,
+      std::string("prioritised planning, ") + what + " (paper Alg. PrioritisedPlanner)", params,
+      [name = std::string(name)](const DeferralParams& d) -> std::unique_ptr<planning::Planner> {
+        return std::make_unique<PrioritisedPlanner>(name, H, d);
+      });
 }
 
 }  // namespace

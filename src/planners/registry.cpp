@@ -23,6 +23,21 @@ const planning::PlannerInfo& planner_info(std::string_view name) {
   throw UnknownNameError(fmt::format("unknown planner '{}' (known: {})", name, known));
 }
 
+std::string planner_label(std::string_view name) {
+  for (const planning::PlannerInfo& p : planner_registry()) {
+    if (p.name == name) return p.label;
+  }
+  return std::string(name);
+}
+
+std::size_t planner_rank(std::string_view name) {
+  const auto& r = planner_registry();
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (r[i].name == name) return i;
+  }
+  return r.size();
+}
+
 std::unique_ptr<planning::Planner> make_planner(std::string_view name,
                                                 const std::map<std::string, std::string>& params) {
   const planning::PlannerInfo& info = planner_info(name);

@@ -6,69 +6,47 @@
 
 namespace mrpp::planning {
 
-std::vector<ParamSpec> deferral_param_specs(bool reserve_way_default) {
-  return {
-      {"deferral",
-       ParamType::kBool,
-       "true",
-       "detect deadlocks and move a robot aside (spatial deferral)",
-       {}},
-      {"cycle_confirm_s",
-       ParamType::kDouble,
-       "5",
-       "s a wait-for cycle of idle robots must last to count as a deadlock",
-       {}},
-      {"stall_timeout_s",
-       ParamType::kDouble,
-       "60",
-       "s a robot may stand behind an idle robot before that counts as a deadlock",
-       {}},
-      {"hold_max_s",
-       ParamType::kDouble,
-       "60",
-       "s at most a deferred robot holds its side node",
-       {}},
-      {"defer_memory_s",
-       ParamType::kDouble,
-       "300",
-       "s a deferral is remembered: the robot is not sent back to the node it was sent from",
-       {}},
-      {"defer_root_blocker",
-       ParamType::kBool,
-       "false",
-       "send aside the robot whose move frees the most waiting robots (false: the one with the "
-       "nearest side node)",
-       {}},
-      {"defer_never_deeper",
-       ParamType::kBool,
-       "false",
-       "never send a robot deeper into the dead-end row it stands in, unless its goal lies there",
-       {}},
-      {"defer_off_all_ways",
-       ParamType::kBool,
-       "true",
-       "a robot sent aside never parks on any waiting robot's way (false: if it must, only off "
-       "the deadlocked robots' ways)",
-       {}},
-      {"reserve_way",
-       ParamType::kBool,
-       reserve_way_default ? "true" : "false",
-       "a prioritised robot whose way is held reserves the free rest of it while it waits",
-       {}},
-  };
+const ParamDeclarations<DeferralParams>& deferral_declarations() {
+  using P = DeferralParams;
+  static const ParamDeclarations<P> d = [] {
+    ParamDeclarations<P> t;
+    t.declare_bool(
+        "deferral", [](P& p) -> bool& { return p.enabled; },
+        "detect deadlocks and move a robot aside (spatial deferral)");
+    t.declare_double(
+        "cycle_confirm_s", [](P& p) -> double& { return p.cycle_confirm_s; },
+        "s a wait-for cycle of idle robots must last to count as a deadlock");
+    t.declare_double(
+        "stall_timeout_s", [](P& p) -> double& { return p.stall_timeout_s; },
+        "s a robot may stand behind an idle robot before that counts as a deadlock");
+    t.declare_double(
+        "hold_max_s", [](P& p) -> double& { return p.hold_max_s; },
+        "s at most a deferred robot holds its side node");
+    t.declare_double(
+        "defer_memory_s", [](P& p) -> double& { return p.memory_s; },
+        "s a deferral is remembered: the robot is not sent back to the node it was sent from");
+    t.declare_bool(
+        "defer_root_blocker", [](P& p) -> bool& { return p.root_blocker; },
+        "send aside the robot whose move frees the most waiting robots (false: the one with the "
+        "nearest side node)");
+    t.declare_bool(
+        "defer_never_deeper", [](P& p) -> bool& { return p.never_deeper; },
+        "never send a robot deeper into the dead-end row it stands in, unless its goal lies there");
+    t.declare_bool(
+        "defer_off_all_ways", [](P& p) -> bool& { return p.keep_off_all_ways; },
+        "a robot sent aside never parks on any waiting robot's way (false: if it must, only off "
+        "the deadlocked robots' ways)");
+    t.declare_bool(
+        "reserve_way", [](P& p) -> bool& { return p.reserve_way; },
+        "a prioritised robot whose way is held reserves the free rest of it while it waits");
+    return t;
+  }();
+  return d;
 }
 
-DeferralParams deferral_params_from(const ParamValues& v) {
+DeferralParams registry_deferral_defaults() {
   DeferralParams p;
-  p.enabled = v.get_bool("deferral");
-  p.cycle_confirm_s = v.get_double("cycle_confirm_s");
-  p.stall_timeout_s = v.get_double("stall_timeout_s");
-  p.hold_max_s = v.get_double("hold_max_s");
-  p.reserve_way = v.get_bool("reserve_way");
-  p.memory_s = v.get_double("defer_memory_s");
-  p.keep_off_all_ways = v.get_bool("defer_off_all_ways");
-  p.root_blocker = v.get_bool("defer_root_blocker");
-  p.never_deeper = v.get_bool("defer_never_deeper");
+  p.reserve_way = false;
   return p;
 }
 

@@ -8,6 +8,31 @@
 
 namespace mrpp::planning {
 
+namespace {
+
+bool in_range(const ParamSpec& s, double v) {
+  return (!s.min || v >= *s.min) && (!s.max || v <= *s.max);
+}
+
+std::string range_text(const ParamSpec& s) {
+  std::string out;
+  if (s.min) out += fmt::format(" at least {}", *s.min);
+  if (s.max) out += fmt::format("{} at most {}", s.min ? " and" : "", *s.max);
+  return out;
+}
+
+}  // namespace
+
+std::string param_text(int v) {
+  return std::to_string(v);
+}
+std::string param_text(double v) {
+  return fmt::format("{}", v);
+}
+std::string param_text(bool v) {
+  return v ? "true" : "false";
+}
+
 ParamValues::ParamValues(std::span<const ParamSpec> specs,
                          const std::map<std::string, std::string>& given,
                          std::string_view planner) {
@@ -28,13 +53,16 @@ ParamValues::ParamValues(std::span<const ParamSpec> specs,
     try {
       std::size_t used = 0;
       switch (spec->type) {
-        case ParamType::kInt:
-          (void)std::stoi(value, &used);
+        case ParamType::kInt: {
+          const int v = std::stoi(value, &used);
           if (used != value.size()) throw std::invalid_argument("trailing text");
+          if (!in_range(*spec, v)) throw std::invalid_argument("out of range");
           break;
+        }
         case ParamType::kDouble: {
           const double v = std::stod(value, &used);
           if (used != value.size() || !std::isfinite(v)) throw std::invalid_argument("not finite");
+          if (!in_range(*spec, v)) throw std::invalid_argument("out of range");
           break;
         }
         case ParamType::kBool:
@@ -50,6 +78,7 @@ ParamValues::ParamValues(std::span<const ParamSpec> specs,
                          : spec->type == ParamType::kDouble ? "a number"
                          : spec->type == ParamType::kBool   ? "true or false"
                                                             : "one of: ";
+      want += range_text(*spec);
       if (spec->type == ParamType::kChoice) {
         for (std::size_t i = 0; i < spec->choices.size(); ++i)
           want += (i ? ", " : "") + spec->choices[i];

@@ -255,9 +255,10 @@ TEST(PaperTable, HoldsThePaperNumbers) {
   EXPECT_EQ(paper_table2_percent("fragment-space-only", 10), 77.89);
   EXPECT_FALSE(paper_table2_percent("naive", 5));
   EXPECT_FALSE(paper_table2_percent("pbs", 11));
-  // Every non-baseline planner of the name table has a row.
-  for (const auto& p : kPaperPlanners) {
-    if (p.name != kBaselinePlanner) {
+  // Every registered planner but the baseline and the Corridor Planner (not in the paper) has a
+  // row.
+  for (const auto& p : mrpp::planners::planner_registry()) {
+    if (p.name != kBaselinePlanner && p.name != "corridor") {
       EXPECT_TRUE(paper_table2_percent(p.name, 7)) << p.name;
     }
   }
@@ -287,6 +288,7 @@ TEST(Summary, GroupsInPaperOrderWithPoeStatistics) {
             (std::vector<std::string>{"naive", "pbs", "fragment-space-time", "my-new-planner"}));
   EXPECT_EQ(display_name("pp-task-start"), "PP (task start time)");
   EXPECT_EQ(display_name("my-new-planner"), "my-new-planner");
+  EXPECT_EQ(display_name("corridor"), "Corridor");  // the registry's label
 }
 
 TEST(Summary, DuplicateTrialsAreRejected) {
@@ -593,7 +595,7 @@ TEST(Figures, ScriptDrawsSixNonEmptyFiles) {
   std::vector<TrialResult> t;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     for (int robots = 5; robots <= 7; ++robots) {
-      for (const auto& p : kPaperPlanners) {
+      for (const auto& p : mrpp::planners::planner_registry()) {
         const int base = 18 * robots;
         const int thr = p.name == kBaselinePlanner ? base : base * 2 / 3 + static_cast<int>(seed);
         t.push_back(trial(std::string(p.name), robots, seed, thr,

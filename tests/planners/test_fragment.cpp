@@ -272,26 +272,6 @@ TEST(FragmentHandWorked, HeadOnInARowThroughTheRegistry) {
   }
 }
 
-// The planner the registry makes with no parameters (what the simulator, the CLI and the
-// experiments run) decides as FragmentOptions{} does. The head-on instance tells the pass rules
-// apart (none: both robots into the row; corridor / route: only A).
-TEST(FragmentHandWorked, RegistryDefaultsMatchFragmentOptionsDefaults) {
-  Scene s(kRowWithLoop, row_options());
-  s.add({.name = "A", .at = "a1", .goal = "r6"});
-  s.add({.name = "B", .at = "b1", .goal = "r1"});
-  for (FragmentMetric m : {FragmentMetric::kDistance, FragmentMetric::kTime}) {
-    const char* name = m == FragmentMetric::kTime ? "fragment-space-time" : "fragment-space-only";
-    SCOPED_TRACE(name);
-    auto from_registry = mrpp::planners::make_planner(name, {{"deferral", "false"}});
-    FragmentOptions o;
-    o.metric = m;
-    FragmentPlanner direct = make_fp(o);
-    EXPECT_EQ(from_registry->plan(s.ctx()).paths, direct.plan(s.ctx()).paths)
-        << "registry default pass / own_goal differ from FragmentOptions{} (pass " << label(o)
-        << ")";
-  }
-}
-
 // pass=none, one instance later: A stands at r3, B at r4 (both planned). Each one's way on is
 // held by the other, so each routes back round the loop:
 //   A r3 r2 r1 HA LA LB HB r6 (15+5+4+35+4+5 = 68 m), B r4 r5 r6 HB LB LA HA r1 (68 m).

@@ -289,6 +289,43 @@ INSTANTIATE_TEST_SUITE_P(Registry, Conformance,
                                              std::get<1>(info.param));
                          });
 
+// ---- declared defaults ------------------------------------------------------------------------
+
+// A planner made with no parameters runs exactly as one given every declared default as text: the
+// defaults `mrpp planners` prints are the ones a default-made planner uses, and each one parses
+// back to the same setting.
+class DeclaredDefaults : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DeclaredDefaults, AreWhatTheDefaultPlannerRuns) {
+  const std::string& planner = GetParam();
+  std::map<std::string, std::string> explicit_defaults;
+  for (const auto& p : mrpp::planners::planner_info(planner).params)
+    explicit_defaults[p.name] = p.default_value;
+  for (const char* name : {"default_10", "dead_end_3"}) {
+    SCOPED_TRACE(name);
+    const Scenario& s = scenario(name);
+    mrpp::sim::SimulationConfig c;
+    c.map = scenario_map(s.name);
+    c.fleet = mrpp::sim::uniform_fleet(s.robots, 0.8);
+    c.planner = planner;
+    c.duration = s.duration;
+    c.seed = s.seeds.front();
+    std::ostringstream plain, given;
+    c.trace = &plain;
+    mrpp::sim::run_simulation(c);
+    c.planner_params = explicit_defaults;
+    c.trace = &given;
+    mrpp::sim::run_simulation(c);
+    // The header may record the parameters given; everything after it must be the same bytes.
+    const std::string a = plain.str(), b = given.str();
+    const std::string body_a = a.substr(a.find('\n')), body_b = b.substr(b.find('\n'));
+    EXPECT_TRUE(body_a == body_b) << first_difference(body_a, body_b);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, DeclaredDefaults, ::testing::ValuesIn(planner_names()),
+                         [](const auto& info) { return param_name(info.param); });
+
 // ---- a mixed fleet on a map with narrow and restricted edges -----------------------------------
 
 // Top row a..e: narrow (0.5 m envelope), only the small robots fit. Rungs b-g and d-i: restriction

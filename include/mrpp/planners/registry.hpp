@@ -2,6 +2,7 @@
 // The planner registry: every planner mrpp offers, by name. It sits above the planners (it
 // lists them), so the planning layer below stays free of any concrete planner.
 
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <string>
@@ -16,6 +17,10 @@ namespace mrpp::planners {
 const std::vector<planning::PlannerInfo>& planner_registry();
 /// The registry entry with that name; throws UnknownNameError listing the known names.
 const planning::PlannerInfo& planner_info(std::string_view name);
+/// The paper label of a registered planner; any other name is its own label.
+std::string planner_label(std::string_view name);
+/// Position in the registry (the paper's order); every unregistered name shares the last rank.
+std::size_t planner_rank(std::string_view name);
 /// A new planner with its parameters checked; throws UnknownNameError / ConfigError.
 std::unique_ptr<planning::Planner> make_planner(
     std::string_view name, const std::map<std::string, std::string>& params = {});

@@ -56,10 +56,13 @@ struct DeferralParams {
   bool never_deeper = false;  ///< never deeper into the robot's own dead-end row (see above)
 };
 
-/// The deferral parameters as registry parameters, shared by every planner that defers (the
-/// default of `reserve_way` differs by planner: measured, see docs/planners.md).
-std::vector<ParamSpec> deferral_param_specs(bool reserve_way_default = false);
-DeferralParams deferral_params_from(const ParamValues& values);
+/// The deferral parameters as registry parameters, declared once and included by every planner
+/// that defers.
+const ParamDeclarations<DeferralParams>& deferral_declarations();
+/// The deferral settings every registered planner starts from: DeferralParams{} with
+/// `reserve_way` off (measured on Clock House, it doubles PP's runs that end with a robot stuck;
+/// docs/planners.md).
+DeferralParams registry_deferral_defaults();
 
 /// What deferral decides at one instance, for the planner to build on.
 struct DeferralResult {

@@ -4,11 +4,14 @@
 // The simulator calls plan() at every planning instance; a planner returns, for each robot, the
 // nodes it may drive now (its route, or for the Fragment Planners its first fragment).
 
+#include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "mrpp/map/map.hpp"
@@ -138,9 +141,11 @@ class Planner {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Parameters: every planner declares its parameters by name and type, so the CLI and the
-// experiments set every planner the same way. The registry of planners by name sits above the
-// planners, in mrpp/planners/registry.hpp.
+// Parameters: every planner declares each of its parameters once (name, type, range, meaning and
+// the settings field it sets, as OMPL's declareParam does); the default is that field's value in
+// the planner's default settings. The parser, the defaults and `mrpp planners` all read the one
+// declaration. The registry of planners by name sits above the planners, in
+// mrpp/planners/registry.hpp.
 
 enum class ParamType { kInt, kDouble, kBool, kChoice };
 
@@ -150,6 +155,7 @@ struct ParamSpec {
   std::string default_value;
   std::string description;
   std::vector<std::string> choices;  ///< for kChoice
+  std::optional<double> min, max;    ///< for kInt / kDouble: the inclusive range, if any
 };
 
 /// Parameter values as given by a user (name -> text), checked against the specs.
@@ -168,12 +174,126 @@ class ParamValues {
   std::map<std::string, std::string> values_;
 };
 
+/// A parameter value as `mrpp planners` prints it and the parser reads it back.
+std::string param_text(int v);
+std::string param_text(double v);
+std::string param_text(bool v);
+
+/// The parameters of one planner, declared once, over its settings type S: each declaration
+/// names the field of S it sets; the defaults are the fields of the settings given at
+/// construction.
+template <class S>
+class ParamDeclarations {
+ public:
+  template <class T>
+  using Field = std::function<T&(S&)>;
+
+  explicit ParamDeclarations(S defaults = {}) : defaults_(std::move(defaults)) {}
+
+  ParamDeclarations& declare_int(std::string name, Field<int> field, std::string description,
+                                 std::optional<double> min = {}, std::optional<double> max = {}) {
+    return add(
+        {std::move(name), ParamType::kInt, {}, std::move(description), {}, min, max},
+        [field](S& s) { return param_text(field(s)); },
+        [field](S& s, const ParamValues& v, const std::string& n) { field(s) = v.get_int(n); });
+  }
+  ParamDeclarations& declare_double(std::string name, Field<double> field, std::string description,
+                                    std::optional<double> min = {},
+                                    std::optional<double> max = {}) {
+    return add(
+        {std::move(name), ParamType::kDouble, {}, std::move(description), {}, min, max},
+        [field](S& s) { return param_text(field(s)); },
+        [field](S& s, const ParamValues& v, const std::string& n) { field(s) = v.get_double(n); });
+  }
+  ParamDeclarations& declare_bool(std::string name, Field<bool> field, std::string description) {
+    return add(
+        {std::move(name), ParamType::kBool, {}, std::move(description), {}, {}, {}},
+        [field](S& s) { return param_text(field(s)); },
+        [field](S& s, const ParamValues& v, const std::string& n) { field(s) = v.get_bool(n); });
+  }
+  /// A choice among named values of the field's type (an enum, or a bool with two names).
+  template <class T>
+  ParamDeclarations& declare_choice(std::string name, Field<T> field,
+                                    std::vector<std::pair<std::string, T>> choices,
+                                    std::string description) {
+    std::vector<std::string> names;
+    for (const auto& c : choices) names.push_back(c.first);
+    return add(
+        {std::move(name), ParamType::kChoice, {}, std::move(description), names, {}, {}},
+        [field, choices](S& s) {
+          for (const auto& c : choices)
+            if (c.second == field(s)) return c.first;
+          return std::string("?");
+        },
+        [field, choices](S& s, const ParamValues& v, const std::string& n) {
+          const std::string& text = v.get_choice(n);
+          for (const auto& c : choices)
+            if (c.first == text) field(s) = c.second;
+        });
+  }
+  /// Every parameter of `sub`, setting the part of S that `field` names (defaults from S).
+  template <class Sub, class F>
+  ParamDeclarations& include(const ParamDeclarations<Sub>& sub, F field_fn) {
+    const Field<Sub> field = field_fn;
+    for (const auto& d : sub.decls_) {
+      decls_.push_back({d.spec, [get = d.get, field](S& s) { return get(field(s)); },
+                        [set = d.set, field](S& s, const ParamValues& v, const std::string& n) {
+                          set(field(s), v, n);
+                        }});
+    }
+    return *this;
+  }
+
+  /// The specs, each with its default as text.
+  std::vector<ParamSpec> specs() const {
+    std::vector<ParamSpec> out;
+    S d = defaults_;
+    for (const Decl& decl : decls_) {
+      out.push_back(decl.spec);
+      out.back().default_value = decl.get(d);
+    }
+    return out;
+  }
+  /// The default settings with every parameter of `values` set.
+  S settings(const ParamValues& values) const {
+    S s = defaults_;
+    for (const Decl& decl : decls_) decl.set(s, values, decl.spec.name);
+    return s;
+  }
+
+ private:
+  template <class>
+  friend class ParamDeclarations;
+  struct Decl {
+    ParamSpec spec;  // default_value empty: read from the settings
+    std::function<std::string(S&)> get;
+    std::function<void(S&, const ParamValues&, const std::string&)> set;
+  };
+  ParamDeclarations& add(ParamSpec spec, std::function<std::string(S&)> get,
+                         std::function<void(S&, const ParamValues&, const std::string&)> set) {
+    decls_.push_back({std::move(spec), std::move(get), std::move(set)});
+    return *this;
+  }
+  S defaults_;
+  std::vector<Decl> decls_;
+};
+
+/// One registry entry.
 struct PlannerInfo {
   std::string name;
   std::string label;        ///< as in the paper's tables, e.g. "FP (space-time)"
   std::string description;  ///< one line, with the paper reference
   std::vector<ParamSpec> params;
-  std::unique_ptr<Planner> (*make)(const ParamValues&) = nullptr;
+  std::function<std::unique_ptr<Planner>(const ParamValues&)> make;
 };
+
+/// A registry entry from a planner's declarations and its factory over its settings.
+template <class S>
+PlannerInfo declare_planner(std::string name, std::string label, std::string description,
+                            const ParamDeclarations<S>& params,
+                            std::function<std::unique_ptr<Planner>(const S&)> make) {
+  return {std::move(name), std::move(label), std::move(description), params.specs(),
+          [params, make](const ParamValues& v) { return make(params.settings(v)); }};
+}
 
 }  // namespace mrpp::planning
