@@ -7,10 +7,28 @@
 
 namespace mrpp::planners {
 
-const std::vector<planning::PlannerInfo>& planner_registry() {
+namespace {
+
+std::vector<planning::PlannerInfo>& registry_storage() {
   // Explicit list, in the paper's order: no static-initialisation tricks.
-  static const std::vector<planning::PlannerInfo> registry = registered_planners();
+  static std::vector<planning::PlannerInfo> registry = registered_planners();
   return registry;
+}
+
+}  // namespace
+
+const std::vector<planning::PlannerInfo>& planner_registry() {
+  return registry_storage();
+}
+
+void register_planner(planning::PlannerInfo info) {
+  for (const planning::PlannerInfo& p : registry_storage()) {
+    if (p.name == info.name)
+      throw ConfigError(fmt::format("planner '{}' is registered already", info.name));
+  }
+  if (info.name.empty() || !info.make)
+    throw ConfigError("register_planner: a planner needs a name and a factory");
+  registry_storage().push_back(std::move(info));
 }
 
 const planning::PlannerInfo& planner_info(std::string_view name) {

@@ -30,6 +30,7 @@
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/simulator.hpp"
 #include "support/ascii_map.hpp"
+#include "support/example_planner.hpp"
 #include "support/trace_validator.hpp"
 
 namespace {
@@ -156,6 +157,7 @@ const Scenario& scenario(const std::string& name) {
 }
 
 std::vector<std::string> planner_names() {
+  mrpp::test::register_example_planner();  // the docs' worked example joins the built-in ones
   std::vector<std::string> names;
   for (const auto& p : mrpp::planners::planner_registry()) names.push_back(p.name);
   return names;

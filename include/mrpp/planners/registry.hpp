@@ -15,6 +15,11 @@ namespace mrpp::planners {
 
 /// Every registered planner, in the paper's order.
 const std::vector<planning::PlannerInfo>& planner_registry();
+/// Adds a planner after the built-in ones (for programs and tests that bring their own; the
+/// built-in planners are listed in src/planners/registered.hpp). Call it at start-up, before any
+/// other thread uses the registry: it invalidates references into planner_registry(). Throws
+/// ConfigError for a name already registered.
+void register_planner(planning::PlannerInfo info);
 /// The registry entry with that name; throws UnknownNameError listing the known names.
 const planning::PlannerInfo& planner_info(std::string_view name);
 /// The paper label of a registered planner; any other name is its own label.
