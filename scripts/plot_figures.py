@@ -1,7 +1,11 @@
 #!/usr/bin/python3
-"""Redraw the three figures of the paper's Section IV from trials.csv alone.
+"""Redraw the three figures of the paper's Section IV from summary.json and trials.csv.
 
-Usage: /usr/bin/python3 scripts/plot_figures.py TRIALS_CSV OUT_DIR
+Usage: /usr/bin/python3 scripts/plot_figures.py SUMMARY_JSON TRIALS_CSV OUT_DIR
+
+Every statistic drawn (means, 95% CIs), every planner's label and its place in the paper's
+order come from summary.json, which `mrpp aggregate` / `mrpp experiment` compute once in C++;
+trials.csv is read only for the per-trial points. Nothing statistical is computed here.
 
 Writes, as PNG and SVG, into OUT_DIR:
   fig_throughput_vs_poe     total throughput vs POE_avg, one marker per planner and fleet size
@@ -13,31 +17,16 @@ Exit codes: 0 done, 1 bad input, 2 bad usage, 3 matplotlib missing.
 """
 
 import csv
+import json
 import math
 import os
 import sys
 
-# Registry name, paper label, colour, marker. Paper order. Keep equal to
-# include/mrpp/experiment/planner_names.hpp.
-PLANNERS = [
-    ("naive", "Naive", "#555555", "*"),
-    ("pp-name", "PP (name)", "#1f77b4", "o"),
-    ("pp-shortest-route", "PP (shortest route)", "#17becf", "s"),
-    ("pp-task-start", "PP (task start time)", "#9467bd", "D"),
-    ("pbs", "PBS", "#d62728", "v"),
-    ("fragment-space-only", "FP (space-only)", "#ff7f0e", "^"),
-    ("fragment-space-time", "FP (space-time)", "#2ca02c", "P"),
-]
-EXTRA_COLOURS = ["#8c564b", "#e377c2", "#bcbd22", "#7f7f7f", "#aec7e8", "#ffbb78"]
-EXTRA_MARKERS = ["X", "h", "<", ">", "p", "d"]
-
-# Student t 0.975 quantiles, df 1..30; beyond, the normal value. Same table as aggregate.cpp.
-T95 = [12.7062047, 4.3026527, 3.1824463, 2.7764451, 2.5705818, 2.4469119, 2.3646243,
-       2.3060041, 2.2621572, 2.2281389, 2.2009852, 2.1788128, 2.1603687, 2.1447867,
-       2.1314495, 2.1199053, 2.1098156, 2.1009220, 2.0930241, 2.0859634, 2.0796138,
-       2.0738731, 2.0686576, 2.0638986, 2.0595386, 2.0555294, 2.0518305, 2.0484071,
-       2.0452296, 2.0422725]
-Z95 = 1.959964
+# Colour and marker by the planner's rank in summary.json's "planners" (the registry's order:
+# the paper's seven, then the Corridor Planner, then unregistered names).
+COLOURS = ["#555555", "#1f77b4", "#17becf", "#9467bd", "#d62728", "#ff7f0e", "#2ca02c",
+           "#8c564b", "#e377c2", "#bcbd22", "#7f7f7f", "#aec7e8", "#ffbb78"]
+MARKERS = ["*", "o", "s", "D", "v", "^", "P", "X", "h", "<", ">", "p", "d"]
 
 # The columns the figures use and the type each must have; every other column of trials.csv
 # (the table in docs/experiments.md) is read too, typed by its values, for whoever extends this.
@@ -48,22 +37,6 @@ FIGURES = ["fig_throughput_vs_poe", "fig_poe_distribution", "fig_throughput_vs_r
 
 class InputError(Exception):
     pass
-
-
-def t95(df):
-    if df < 1:
-        return float("nan")
-    return T95[df - 1] if df <= len(T95) else Z95
-
-
-def mean_ci(values):
-    """Mean and 95% CI half-width (None when fewer than two values)."""
-    n = len(values)
-    m = sum(values) / n
-    if n < 2:
-        return m, None
-    sd = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1))
-    return m, t95(n - 1) * sd / math.sqrt(n)
 
 
 def typed(text):
@@ -104,19 +77,31 @@ def read_trials(path):
     return trials
 
 
-def planner_styles(names):
-    """Paper order first, unknown planners after (alphabetically); name -> (label, colour, marker)."""
-    known = [p for p in PLANNERS if p[0] in names]
-    extra = sorted(n for n in names if n not in {p[0] for p in PLANNERS})
-    styles = [(p[0], p[1], p[2], p[3]) for p in known]
-    for i, n in enumerate(extra):
-        styles.append((n, n, EXTRA_COLOURS[i % len(EXTRA_COLOURS)],
-                       EXTRA_MARKERS[i % len(EXTRA_MARKERS)]))
-    return styles
+def read_summary(path):
+    """summary.json: the planners (name, label, rank) and the group statistics by
+    (map, planner, robots)."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            summary = json.load(f)
+    except OSError as e:
+        raise InputError("%s: cannot open: %s" % (path, e.strerror))
+    except ValueError as e:
+        raise InputError("%s: not JSON: %s" % (path, e))
+    if summary.get("format") != "mrpp-summary":
+        raise InputError("%s: not an mrpp summary (no \"format\": \"mrpp-summary\")" % path)
+    try:
+        styles = [(p["name"], p["label"], COLOURS[p["rank"] % len(COLOURS)],
+                   MARKERS[p["rank"] % len(MARKERS)]) for p in summary["planners"]]
+        groups = {(g["map"], g["planner"], g["robots"]): g for g in summary["groups"]}
+        maps = list(summary["totals"]["maps"])
+        durations = list(summary["totals"]["durations_s"])
+    except (KeyError, TypeError) as e:
+        raise InputError("%s: missing or malformed key %s" % (path, e))
+    return styles, groups, maps, durations
 
 
-def throughput_label(trials):
-    durations = sorted({t["duration_s"] for t in trials})
+def throughput_label(durations):
+    durations = sorted(set(durations))
     if len(durations) == 1:
         d = durations[0]
         if d % 3600 == 0:
@@ -127,13 +112,8 @@ def throughput_label(trials):
     return "Total task throughput (tasks per trial)"
 
 
-def grouped(trials, mp):
-    """(planner, robots) -> list of trials on map mp."""
-    groups = {}
-    for t in trials:
-        if t["map"] == mp:
-            groups.setdefault((t["planner"], t["robots"]), []).append(t)
-    return groups
+def sizes_of(groups, mp, name):
+    return sorted(r for (m, p, r) in groups if m == mp and p == name)
 
 
 def save(fig, out_dir, stem):
@@ -169,28 +149,28 @@ def title(fig, ax, text, maps, mp):
         fig.suptitle(text)
 
 
-def fig_throughput_vs_poe(plt, trials, maps, styles, out_dir):
+def fig_throughput_vs_poe(plt, trials, summary, out_dir):
+    styles, groups, maps, durations = summary
     fig, axes = make_axes(plt, maps, 7.5, 5.0)
     for ax, mp in zip(axes, maps):
-        groups = grouped(trials, mp)
         for name, label, colour, marker in styles:
-            sizes = sorted(r for (p, r) in groups if p == name)
+            sizes = sizes_of(groups, mp, name)
             if not sizes:
                 continue
             # Individual trials, faint.
-            xs = [t["poe_avg"] for r in sizes for t in groups[(name, r)]
-                  if not math.isnan(t["poe_avg"])]
-            ys = [t["throughput"] for r in sizes for t in groups[(name, r)]
-                  if not math.isnan(t["poe_avg"])]
-            ax.scatter(xs, ys, s=14, color=colour, marker=marker, alpha=0.25, linewidths=0)
-            # Means per fleet size, joined in fleet-size order, marker size by fleet size.
+            mine = [t for t in trials if t["map"] == mp and t["planner"] == name
+                    and not math.isnan(t["poe_avg"])]
+            ax.scatter([t["poe_avg"] for t in mine], [t["throughput"] for t in mine], s=14,
+                       color=colour, marker=marker, alpha=0.25, linewidths=0)
+            # Means per fleet size (summary.json), joined in fleet-size order, marker size by
+            # fleet size.
             mx, my, ms = [], [], []
             for r in sizes:
-                poes = [t["poe_avg"] for t in groups[(name, r)] if not math.isnan(t["poe_avg"])]
-                if not poes:
+                g = groups[(mp, name, r)]
+                if g["poe_avg"]["mean"] is None:
                     continue
-                mx.append(sum(poes) / len(poes))
-                my.append(sum(t["throughput"] for t in groups[(name, r)]) / len(groups[(name, r)]))
+                mx.append(g["poe_avg"]["mean"])
+                my.append(g["throughput"]["mean"])
                 ms.append(r)
             if not mx:
                 continue
@@ -203,10 +183,10 @@ def fig_throughput_vs_poe(plt, trials, maps, styles, out_dir):
         ax.set_xlabel(r"Average path optimisation efficiency, POE$_{avg}$ (1 = optimal)")
         ax.grid(True, alpha=0.3)
         title(fig, ax, "Total throughput vs POE$_{avg}$", maps, mp)
-    axes[0].set_ylabel(throughput_label(trials))
+    axes[0].set_ylabel(throughput_label(durations))
     # Legend markers of one size (the plotted ones grow with the fleet size).
     from matplotlib.lines import Line2D
-    present = {t["planner"] for t in trials if not math.isnan(t["poe_avg"])}
+    present = {p for (_, p, _), g in groups.items() if g["poe_avg"]["mean"] is not None}
     proxies = {label: Line2D([], [], color=colour, marker=marker, linestyle="", markersize=8)
                for name, label, colour, marker in styles if name in present}
     legend_below(fig, axes, 4, proxies)
@@ -217,7 +197,8 @@ def fig_throughput_vs_poe(plt, trials, maps, styles, out_dir):
     plt.close(fig)
 
 
-def fig_poe_distribution(plt, trials, maps, styles, out_dir):
+def fig_poe_distribution(plt, trials, summary, out_dir):
+    styles, _, maps, _ = summary
     fig, axes = make_axes(plt, maps, 7.5, 4.6)
     for ax, mp in zip(axes, maps):
         data, labels, colours = [], [], []
@@ -253,31 +234,27 @@ def fig_poe_distribution(plt, trials, maps, styles, out_dir):
     plt.close(fig)
 
 
-def fig_throughput_vs_robots(plt, trials, maps, styles, out_dir):
+def fig_throughput_vs_robots(plt, summary, out_dir):
+    styles, groups, maps, durations = summary
     fig, axes = make_axes(plt, maps, 7.5, 5.0)
     n_styles = len(styles)
     for ax, mp in zip(axes, maps):
-        groups = grouped(trials, mp)
-        all_sizes = sorted({r for (_, r) in groups})
+        all_sizes = sorted({r for (m, _, r) in groups if m == mp})
         for k, (name, label, colour, marker) in enumerate(styles):
-            sizes = sorted(r for (p, r) in groups if p == name)
+            sizes = sizes_of(groups, mp, name)
             if not sizes:
                 continue
             # Small horizontal offsets keep overlapping error bars apart.
             dx = 0.06 * (k - (n_styles - 1) / 2.0)
-            xs, ys, es = [], [], []
-            for r in sizes:
-                m, ci = mean_ci([t["throughput"] for t in groups[(name, r)]])
-                xs.append(r + dx)
-                ys.append(m)
-                es.append(0.0 if ci is None else ci)
-            ax.errorbar(xs, ys, yerr=es, color=colour, marker=marker, markersize=6,
-                        linewidth=1.4, capsize=3, elinewidth=1.0, label=label)
+            stats = [groups[(mp, name, r)]["throughput"] for r in sizes]
+            ax.errorbar([r + dx for r in sizes], [s["mean"] for s in stats],
+                        yerr=[s["ci95"] or 0.0 for s in stats], color=colour, marker=marker,
+                        markersize=6, linewidth=1.4, capsize=3, elinewidth=1.0, label=label)
         ax.set_xticks(all_sizes)
         ax.set_xlabel("Fleet size (robots)")
         ax.grid(True, alpha=0.3)
         title(fig, ax, "Total throughput vs fleet size", maps, mp)
-    axes[0].set_ylabel(throughput_label(trials))
+    axes[0].set_ylabel(throughput_label(durations))
     axes[0].set_ylim(bottom=0)
     legend_below(fig, axes, 4)
     fig.text(0.99, 0.01, "mean over seeds, error bars: 95% CI (Student t)", ha="right",
@@ -288,8 +265,9 @@ def fig_throughput_vs_robots(plt, trials, maps, styles, out_dir):
 
 
 def main(argv):
-    if len(argv) != 3 or argv[1] in ("-h", "--help"):
-        print("usage: /usr/bin/python3 plot_figures.py TRIALS_CSV OUT_DIR", file=sys.stderr)
+    if len(argv) != 4 or argv[1] in ("-h", "--help"):
+        print("usage: /usr/bin/python3 plot_figures.py SUMMARY_JSON TRIALS_CSV OUT_DIR",
+              file=sys.stderr)
         return 2
     try:
         import matplotlib
@@ -299,8 +277,9 @@ def main(argv):
         print("plot_figures.py: matplotlib is not installed for %s (apt-get install -y "
               "python3-matplotlib): %s" % (sys.executable, e), file=sys.stderr)
         return 3
-    csv_path, out_dir = argv[1], argv[2]
+    summary_path, csv_path, out_dir = argv[1], argv[2], argv[3]
     try:
+        summary = read_summary(summary_path)
         trials = read_trials(csv_path)
     except InputError as e:
         print("plot_figures.py: %s" % e, file=sys.stderr)
@@ -315,11 +294,9 @@ def main(argv):
         "legend.fontsize": 9,
         "svg.hashsalt": "mrpp",
     })
-    maps = sorted({t["map"] for t in trials})
-    styles = planner_styles({t["planner"] for t in trials})
-    fig_throughput_vs_poe(plt, trials, maps, styles, out_dir)
-    fig_poe_distribution(plt, trials, maps, styles, out_dir)
-    fig_throughput_vs_robots(plt, trials, maps, styles, out_dir)
+    fig_throughput_vs_poe(plt, trials, summary, out_dir)
+    fig_poe_distribution(plt, trials, summary, out_dir)
+    fig_throughput_vs_robots(plt, summary, out_dir)
     return 0
 
 

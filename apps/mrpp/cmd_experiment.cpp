@@ -192,14 +192,9 @@ void add_experiment_command(CLI::App& app) {
                                        [](const sim::NoiseConfig& n) { return n.enabled(); });
     std::ostringstream noise_csv;
     if (any_noise) experiment::write_noise_csv(noise_csv, spec, results, noise);
-    std::ostringstream csv;
-    experiment::write_trials_csv(csv, results);
-    files::write_file(staging.file("trials.csv"), csv.str(), "trials.csv");
-    experiment::AggregateOptions a;
-    a.inputs = {staging.path()};
-    a.out_dir = out_dir;
-    a.plots = !opt->no_plots;
-    const experiment::AggregateReport report = experiment::aggregate(a);
+    // The trials in memory are summarised once and written once (no CSV read back).
+    const bool plots = !opt->no_plots;
+    const experiment::AggregateReport report = experiment::write_outputs(results, out_dir, plots);
     if (any_noise) files::write_file(out_dir / "noise.csv", noise_csv.str(), "noise.csv");
     cleanup.active = false;
     std::cout << experiment::render_summary_md(report.summary);
@@ -213,7 +208,7 @@ void add_experiment_command(CLI::App& app) {
           k.best_robots);
     }
     std::printf("\nwrote %s/{trials.csv,summary.md,summary.json,manifest.json%s}\n",
-                text::one_line(opt->out).c_str(), a.plots ? ",fig_*.png,fig_*.svg" : "");
+                text::one_line(opt->out).c_str(), plots ? ",fig_*.png,fig_*.svg" : "");
   });
 }
 

@@ -723,6 +723,15 @@ json summary_to_json(const Summary& s) {
   for (const auto& t : tot.collision_trials) totals["collision_trials"].push_back(trial_ref(t));
   for (const auto& t : tot.unresolved_trials) totals["unresolved_trials"].push_back(trial_ref(t));
   j["totals"] = std::move(totals);
+  // The planners present, in the paper's order, with the registry's labels; `rank` is the place
+  // in the registry (unregistered names after it), which the figures' colours follow.
+  j["planners"] = json::array();
+  std::size_t unregistered = 0;
+  for (const std::string& name : tot.planners) {
+    std::size_t rank = planners::planner_rank(name);
+    if (rank == planners::planner_registry().size()) rank += unregistered++;
+    j["planners"].push_back(json{{"name", name}, {"label", display_name(name)}, {"rank", rank}});
+  }
 
   j["groups"] = json::array();
   for (const auto& g : s.groups) {
@@ -823,7 +832,8 @@ fs::path find_plot_script() {
       fmt::format("draw figures: {} not found (looked in: {})", kScript, fmt::join(names, ", ")));
 }
 
-void draw_figures(const fs::path& trials_csv, const fs::path& out_dir, const fs::path& python) {
+void draw_figures(const fs::path& summary_json, const fs::path& trials_csv, const fs::path& out_dir,
+                  const fs::path& python) {
   std::error_code ec;
   if (!fs::exists(python, ec) || access(python.c_str(), X_OK) != 0) {
     throw Error(fmt::format(
@@ -836,8 +846,9 @@ void draw_figures(const fs::path& trials_csv, const fs::path& out_dir, const fs:
   run.merge_stderr = true;
   files::ProcessResult r;
   try {
-    r = files::run_process(
-        {python.string(), script.string(), trials_csv.string(), out_dir.string()}, run);
+    r = files::run_process({python.string(), script.string(), summary_json.string(),
+                            trials_csv.string(), out_dir.string()},
+                           run);
   } catch (const files::FileError& e) {
     throw Error(fmt::format("draw figures: {}", e.what()));
   }
@@ -894,8 +905,19 @@ AggregateReport aggregate(const AggregateOptions& opt, const ProgressFn& progres
   std::vector<TrialResult> trials;
   trials.reserve(sourced.size());
   for (auto& st : sourced) trials.push_back(std::move(st.trial));
-  std::sort(trials.begin(), trials.end(), trial_order_less);
+  AggregateReport written = write_outputs(std::move(trials), out, opt.plots, progress);
+  written.collected = std::move(report.collected);
+  return written;
+}
 
+AggregateReport write_outputs(std::vector<TrialResult> trials, const fs::path& out, bool plots,
+                              const ProgressFn& progress) {
+  auto say = [&](const std::string& msg) {
+    if (progress) progress(msg);
+  };
+  AggregateReport report;
+  std::error_code ec;
+  std::sort(trials.begin(), trials.end(), trial_order_less);
   report.summary = summarize(trials);
   std::ostringstream csv;
   write_trials_csv(csv, trials);
@@ -911,10 +933,10 @@ AggregateReport aggregate(const AggregateOptions& opt, const ProgressFn& progres
   files::write_file(staging.file("trials.csv"), csv.str(), "trials.csv");
   files::write_file(staging.file("summary.md"), md, "summary.md");
   files::write_file(staging.file("summary.json"), js, "summary.json");
-  if (opt.plots) {
+  if (plots) {
     say("drawing figures");
     for (std::string_view f : kFigureFiles) (void)staging.file(f);
-    draw_figures(staging.path() / "trials.csv", staging.path());
+    draw_figures(staging.path() / "summary.json", staging.path() / "trials.csv", staging.path());
     for (std::string_view f : kFigureFiles) names.emplace_back(f);
   }
   files::commit_outputs(staging, out, names);

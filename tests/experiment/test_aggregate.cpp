@@ -428,9 +428,9 @@ TEST(Summary, JsonSchemaKeys) {
     for (const auto& [key, v] : o.items()) k.insert(key);
     return k;
   };
-  EXPECT_EQ(keys(j),
-            (std::set<std::string>{"format", "version", "confidence", "totals", "groups", "table2",
-                                   "ranges", "poe_by_planner", "fleet_size", "paper_table2"}));
+  EXPECT_EQ(keys(j), (std::set<std::string>{"format", "version", "confidence", "totals", "groups",
+                                            "planners", "table2", "ranges", "poe_by_planner",
+                                            "fleet_size", "paper_table2"}));
   EXPECT_EQ(j["format"], "mrpp-summary");
   EXPECT_EQ(j["version"], 1);
   EXPECT_EQ(
@@ -607,16 +607,19 @@ TEST(Figures, ScriptDrawsSixNonEmptyFiles) {
   {
     std::ofstream out(dir.path() / "trials.csv");
     write_trials_csv(out, t);
+    std::ofstream js(dir.path() / "summary.json");
+    js << summary_to_json(summarize(t)).dump(2);
   }
   fs::create_directories(dir.path() / "fig");
-  draw_figures(dir.path() / "trials.csv", dir.path() / "fig");
+  draw_figures(dir.path() / "summary.json", dir.path() / "trials.csv", dir.path() / "fig");
   expect_figures(dir.path() / "fig");
 }
 
 TEST(Figures, MissingPythonOrMatplotlibIsAClearError) {
   TempDir dir("aggregate", "nopython");
   try {
-    draw_figures(dir.path() / "trials.csv", dir.path(), "/nonexistent/python3");
+    draw_figures(dir.path() / "summary.json", dir.path() / "trials.csv", dir.path(),
+                 "/nonexistent/python3");
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/python3 not found"), std::string::npos)
@@ -628,7 +631,7 @@ TEST(Figures, MissingPythonOrMatplotlibIsAClearError) {
   write_file(fake, "#!/bin/sh\necho 'No module named matplotlib' >&2\nexit 3\n");
   fs::permissions(fake, fs::perms::owner_all);
   try {
-    draw_figures(dir.path() / "trials.csv", dir.path(), fake);
+    draw_figures(dir.path() / "summary.json", dir.path() / "trials.csv", dir.path(), fake);
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("matplotlib is not installed"), std::string::npos)
@@ -637,12 +640,43 @@ TEST(Figures, MissingPythonOrMatplotlibIsAClearError) {
   EXPECT_TRUE(fs::is_regular_file(find_plot_script()));
 }
 
+TEST(Figures, ScriptReportsASummaryThatIsNotOne) {
+  TempDir dir("aggregate", "badsummary");
+  write_file(dir.path() / "trials.csv",
+             "map,planner,robots,seed,duration_s,throughput,poe_avg\nm,pbs,5,1,3600,5,1.1\n");
+  write_file(dir.path() / "summary.json", R"({"format": "something-else"})");
+  try {
+    draw_figures(dir.path() / "summary.json", dir.path() / "trials.csv", dir.path());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not an mrpp summary"), std::string::npos) << e.what();
+  }
+}
+
+// The figures take their planners, labels and order from summary.json (the registry's), so
+// the script keeps no planner table of its own.
+TEST(Figures, SummaryCarriesThePlannersWithRegistryLabelsAndRanks) {
+  const auto j =
+      summary_to_json(summarize({trial("corridor", 5, 1, 10, 1.2), trial("naive", 5, 1, 20, 1.0),
+                                 trial("zz-unregistered", 5, 1, 5, 1.5)}));
+  ASSERT_EQ(j["planners"].size(), 3u);
+  EXPECT_EQ(j["planners"][0]["name"], "naive");
+  EXPECT_EQ(j["planners"][0]["label"], "Naive");
+  EXPECT_EQ(j["planners"][0]["rank"], 0);
+  EXPECT_EQ(j["planners"][1]["label"], mrpp::planners::planner_info("corridor").label);
+  EXPECT_EQ(j["planners"][1]["rank"], mrpp::planners::planner_rank("corridor"));
+  EXPECT_EQ(j["planners"][2]["label"], "zz-unregistered");
+  EXPECT_EQ(j["planners"][2]["rank"], mrpp::planners::planner_registry().size());
+}
+
 TEST(Figures, ScriptReportsBadCsvWithItsLine) {
   TempDir dir("aggregate", "badcsv");
   write_file(dir.path() / "trials.csv",
              "map,planner,robots,seed,duration_s,throughput,poe_avg\nm,pbs,five,1,3600,5,1.1\n");
+  write_file(dir.path() / "summary.json",
+             summary_to_json(summarize({trial("pbs", 5, 1, 5, 1.1)})).dump());
   try {
-    draw_figures(dir.path() / "trials.csv", dir.path());
+    draw_figures(dir.path() / "summary.json", dir.path() / "trials.csv", dir.path());
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();

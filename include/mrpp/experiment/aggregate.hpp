@@ -5,7 +5,8 @@
 //   * Table II: throughput as % of the naive planner per fleet size, paired by seed where
 //     possible, with the min-max range of the per-fleet-size means per planner;
 //   * summary.md (for people), summary.json (for programs; schema in docs/experiments.md);
-//   * the three figures, drawn by scripts/plot_figures.py from trials.csv alone.
+//   * the three figures, drawn by scripts/plot_figures.py from summary.json (every statistic and
+//     label) and trials.csv (the per-trial points only).
 // Nothing here prints; `aggregate` reports progress through a callback.
 
 #include <array>
@@ -205,9 +206,11 @@ inline constexpr std::array<std::string_view, 6> kFigureFiles{
 /// mrpp::Error if none exists.
 std::filesystem::path find_plot_script();
 
-/// Runs `python plot_figures.py trials_csv out_dir`, writing kFigureFiles into out_dir. Throws
-/// mrpp::Error with one clear line when python or its matplotlib is missing or the script fails.
-void draw_figures(const std::filesystem::path& trials_csv, const std::filesystem::path& out_dir,
+/// Runs `python plot_figures.py summary_json trials_csv out_dir`, writing kFigureFiles into
+/// out_dir. Throws mrpp::Error with one clear line when python or its matplotlib is missing or the
+/// script fails.
+void draw_figures(const std::filesystem::path& summary_json,
+                  const std::filesystem::path& trials_csv, const std::filesystem::path& out_dir,
                   const std::filesystem::path& python = "/usr/bin/python3");
 
 // ---- the whole `mrpp aggregate` ------------------------------------------------------------
@@ -233,5 +236,11 @@ using ProgressFn = std::function<void(std::string_view)>;
 /// folder inside OUT first and renamed into place only once all of it succeeded: on error no
 /// file in OUT is touched. Throws mrpp::Error.
 AggregateReport aggregate(const AggregateOptions& opt, const ProgressFn& progress = {});
+
+/// The output half of `aggregate`, for trials already in memory (what `mrpp experiment` ran):
+/// sorts them, summarises them once and writes OUT/trials.csv, summary.md, summary.json and, if
+/// `plots`, the figures, as one set (see aggregate). `collected` stays empty.
+AggregateReport write_outputs(std::vector<TrialResult> trials, const std::filesystem::path& out,
+                              bool plots, const ProgressFn& progress = {});
 
 }  // namespace mrpp::experiment
