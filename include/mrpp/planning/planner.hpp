@@ -217,6 +217,7 @@ class ParamDeclarations {
                                     std::vector<std::pair<std::string, T>> choices,
                                     std::string description) {
     std::vector<std::string> names;
+    names.reserve(choices.size());
     for (const auto& c : choices) names.push_back(c.first);
     return add(
         {std::move(name), ParamType::kChoice, {}, std::move(description), names, {}, {}},
@@ -235,6 +236,7 @@ class ParamDeclarations {
   template <class Sub, class F>
   ParamDeclarations& include(const ParamDeclarations<Sub>& sub, F field_fn) {
     const Field<Sub> field = field_fn;
+    decls_.reserve(decls_.size() + sub.decls_.size());
     for (const auto& d : sub.decls_) {
       decls_.push_back({d.spec, [get = d.get, field](S& s) { return get(field(s)); },
                         [set = d.set, field](S& s, const ParamValues& v, const std::string& n) {
@@ -247,6 +249,7 @@ class ParamDeclarations {
   /// The specs, each with its default as text.
   std::vector<ParamSpec> specs() const {
     std::vector<ParamSpec> out;
+    out.reserve(decls_.size());
     S d = defaults_;
     for (const Decl& decl : decls_) {
       out.push_back(decl.spec);
