@@ -11,7 +11,7 @@ def cli_planners():
     out = {}
     for line in cli("planners").stdout.splitlines():
         if line.startswith("    --param "):
-            m = re.fullmatch(r"    --param (\w+)=(\S+?)(?: \{([^}]*)\})?  (.*)", line)
+            m = re.fullmatch(r"    --param (\w+)=(\S+?)(?: \{([^}]*)\})?(?: \[[^\]]*\])*  (.*)", line)
             assert m, line
             name, default, choices, text = m.groups()
             out[current][1].append((name, default, tuple(choices.split("|")) if choices else (),
@@ -46,11 +46,11 @@ def test_planners_are_the_registry_the_cli_lists():
 def test_labels_are_the_paper_s():
     text = (SOURCE_DIR / "docs/experiments.md").read_text()
     table = dict(re.findall(r"^\| `([a-z-]+)` \| ([^|]+?) \|$", text, re.M))
-    assert len(table) == 7
+    assert len(table) == len(mrpp.planners())
     labels = {p.name: p.label for p in mrpp.planners()}
     for name, cell in table.items():
-        # The baseline's cell explains itself after its label.
-        assert cell == labels[name] or cell.startswith(labels[name] + " (the baseline"), name
+        # The baseline's and the Corridor Planner's cells explain themselves after the label.
+        assert cell == labels[name] or cell.startswith(labels[name] + " ("), name
 
 
 def test_every_planner_runs_with_its_defaults_spelt_out():
