@@ -190,21 +190,15 @@ void add_experiment_command(CLI::App& app) {
         spec, [&](std::size_t done, std::size_t total) { bar.update(done, total); }, &noise);
     const bool any_noise = std::any_of(spec.noise.begin(), spec.noise.end(),
                                        [](const sim::NoiseConfig& n) { return n.enabled(); });
-    if (any_noise) {  // staged with trials.csv; the aggregation reads only trial files
+    // The trials in memory are summarised once and written once (no CSV read back).
+    const bool plots = !opt->no_plots;
+    const experiment::AggregateReport report = experiment::write_outputs(results, out_dir, plots);
+    if (any_noise) {  // noise.csv joins the committed set, under the same manifest
       std::ostringstream noise_csv;
       experiment::write_noise_csv(noise_csv, spec, results, noise);
       files::write_file(staging.file("noise.csv"), noise_csv.str(), "noise.csv");
+      files::add_outputs(staging, out_dir, {"noise.csv"});
     }
-    std::ostringstream csv;
-    experiment::write_trials_csv(csv, results);
-    files::write_file(staging.file("trials.csv"), csv.str(), "trials.csv");
-    experiment::AggregateOptions a;
-    a.inputs = {staging.path()};
-    a.out_dir = out_dir;
-    a.plots = !opt->no_plots;
-    const experiment::AggregateReport report = experiment::aggregate(a);
-    // noise.csv joins the set the aggregation committed, under the same manifest.
-    if (any_noise) files::add_outputs(staging, out_dir, {"noise.csv"});
     cleanup.active = false;
     std::cout << experiment::render_summary_md(report.summary);
     // The advice a fleet-size question needs, last so it is seen without scrolling; summary.md
@@ -218,7 +212,7 @@ void add_experiment_command(CLI::App& app) {
     }
     std::printf("\nwrote %s/{trials.csv,summary.md,summary.json,manifest.json%s%s}\n",
                 text::one_line(opt->out).c_str(), any_noise ? ",noise.csv" : "",
-                a.plots ? ",fig_*.png,fig_*.svg" : "");
+                plots ? ",fig_*.png,fig_*.svg" : "");
   });
 }
 

@@ -357,63 +357,47 @@ void CorridorPlanner::report(planning::Plan& plan) const {
 }
 
 planning::PlannerInfo corridor_planner_info() {
-  std::vector<planning::ParamSpec> p = {
-      {"stop_candidates",
-       planning::ParamType::kInt,
-       "12",
-       "stopping places tried back from the furthest free node before a robot waits where it is",
-       {}},
-      {"aside_nodes",
-       planning::ParamType::kInt,
-       "64",
-       "nodes searched for a place to step aside to when a robot stands in a cycle of waiting "
-       "(0: never step aside)",
-       {}},
-      {"wait_off_claims",
-       planning::ParamType::kBool,
-       "false",
-       "robots stop only where no other robot's claim passes (but at their goal or in a convoy)",
-       {}},
-      {"share_dead_ends",
-       planning::ParamType::kBool,
-       "true",
-       "dead ends shared by several robots, ordered by the safety check (false: one at a time)",
-       {}},
-      {"admit_cap",
-       planning::ParamType::kInt,
-       "0",
-       "admission control: at most this many robots pursue their tasks at once, oldest task "
-       "first, the others hold where they stand (0: derived from the map; -1: no metering)",
-       {}},
-      {"pass_slack_m",
-       planning::ParamType::kDouble,
-       "20",
-       "a robot standing on a branching node a few nodes ahead is driven round when that costs at "
-       "most this many metres more (0: never)",
-       {}},
-      {"horizon_s",
-       planning::ParamType::kDouble,
-       "30",
-       "time window (s): robots reserve their way and ask for corridors only as far as they drive "
-       "within it (0: the whole free way)",
-       {}},
+  struct S {
+    CorridorOptions corridor;
+    planning::DeferralParams deferral = planning::registry_deferral_defaults();
   };
-  for (auto& d : planning::deferral_param_specs(false)) p.push_back(d);
-  return {"corridor", "Corridor",
-          "corridors granted as directed blocks (convoys, dead ends one at a time) with a "
-          "Banker's safety check before every grant and stop (beyond the paper; prioritised "
-          "assignment as in paper Alg. PrioritisedPlanner)",
-          std::move(p), [](const planning::ParamValues& v) -> std::unique_ptr<planning::Planner> {
-            CorridorOptions o;
-            o.stop_candidates = v.get_int("stop_candidates");
-            o.aside_nodes = v.get_int("aside_nodes");
-            o.wait_off_claims = v.get_bool("wait_off_claims");
-            o.share_dead_ends = v.get_bool("share_dead_ends");
-            o.admit_cap = v.get_int("admit_cap");
-            o.horizon_s = v.get_double("horizon_s");
-            o.pass_slack_m = v.get_double("pass_slack_m");
-            return std::make_unique<CorridorPlanner>(o, planning::deferral_params_from(v));
-          }};
+  planning::ParamDeclarations<S> p;
+  p.declare_int(
+       "stop_candidates", [](S& s) -> int& { return s.corridor.stop_candidates; },
+       "stopping places tried back from the furthest free node before a robot waits where it is")
+      .declare_int(
+          "aside_nodes", [](S& s) -> int& { return s.corridor.aside_nodes; },
+          "nodes searched for a place to step aside to when a robot stands in a cycle of waiting "
+          "(0: never step aside)")
+      .declare_bool(
+          "wait_off_claims", [](S& s) -> bool& { return s.corridor.wait_off_claims; },
+          "robots stop only where no other robot's claim passes (but at their goal or in a convoy)")
+      .declare_bool(
+          "share_dead_ends", [](S& s) -> bool& { return s.corridor.share_dead_ends; },
+          "dead ends shared by several robots, ordered by the safety check (false: one at a time)")
+      .declare_int(
+          "admit_cap", [](S& s) -> int& { return s.corridor.admit_cap; },
+          "admission control: at most this many robots pursue their tasks at once, oldest task "
+          "first, the others hold where they stand (0: derived from the map; -1: no metering)",
+          -1)
+      .declare_double(
+          "pass_slack_m", [](S& s) -> double& { return s.corridor.pass_slack_m; },
+          "a robot standing on a branching node a few nodes ahead is driven round when that costs "
+          "at most this many metres more (0: never)")
+      .declare_double(
+          "horizon_s", [](S& s) -> double& { return s.corridor.horizon_s; },
+          "time window (s): robots reserve their way and ask for corridors only as far as they "
+          "drive within it (0: the whole free way)")
+      .include(planning::deferral_declarations(),
+               [](S& s) -> planning::DeferralParams& { return s.deferral; });
+  return planning::declare_planner<S>(
+      "corridor", "Corridor",
+      "corridors granted as directed blocks (convoys, dead ends one at a time) with a "
+      "Banker's safety check before every grant and stop (beyond the paper; prioritised "
+      "assignment as in paper Alg. PrioritisedPlanner)",
+      p, [](const S& s) -> std::unique_ptr<planning::Planner> {
+        return std::make_unique<CorridorPlanner>(s.corridor, s.deferral);
+      });
 }
 
 }  // namespace mrpp::planners
