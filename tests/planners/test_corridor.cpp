@@ -30,6 +30,7 @@
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
 #include "support/ascii_map.hpp"
+#include "support/graph_paths.hpp"
 
 namespace {
 
@@ -447,28 +448,7 @@ Map random_map(std::mt19937& rng) {
   return std::move(b).build();
 }
 
-std::vector<NodeId> bfs_path(const Map& m, NodeId from, NodeId to) {
-  std::vector<NodeId> parent(m.node_count(), kNoNode);
-  std::queue<NodeId> q;
-  q.push(from);
-  parent[from] = from;
-  while (!q.empty()) {
-    const NodeId u = q.front();
-    q.pop();
-    if (u == to) break;
-    for (const auto& a : m.arcs(u)) {
-      if (parent[a.to] == kNoNode) {
-        parent[a.to] = u;
-        q.push(a.to);
-      }
-    }
-  }
-  std::vector<NodeId> path;
-  for (NodeId x = to; x != from; x = parent[x]) path.push_back(x);
-  path.push_back(from);
-  std::reverse(path.begin(), path.end());
-  return path;
-}
+using mrpp::test::bfs_path;
 
 struct ModelRobot {
   std::vector<NodeId> claim;
