@@ -192,13 +192,14 @@ void add_experiment_command(CLI::App& app) {
                                        [](const sim::NoiseConfig& n) { return n.enabled(); });
     // The trials in memory are summarised once and written once (no CSV read back).
     const bool plots = !opt->no_plots;
-    const experiment::AggregateReport report = experiment::write_outputs(results, out_dir, plots);
-    if (any_noise) {  // noise.csv joins the committed set, under the same manifest
+    std::vector<experiment::ExtraOutput> extra;
+    if (any_noise) {  // noise.csv is committed with the trials, under the same manifest
       std::ostringstream noise_csv;
       experiment::write_noise_csv(noise_csv, spec, results, noise);
-      files::write_file(staging.file("noise.csv"), noise_csv.str(), "noise.csv");
-      files::add_outputs(staging, out_dir, {"noise.csv"});
+      extra.push_back({"noise.csv", noise_csv.str()});
     }
+    const experiment::AggregateReport report =
+        experiment::write_outputs(results, out_dir, plots, {}, extra);
     cleanup.active = false;
     std::cout << experiment::render_summary_md(report.summary);
     // The advice a fleet-size question needs, last so it is seen without scrolling; summary.md

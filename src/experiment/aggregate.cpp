@@ -349,7 +349,7 @@ AggregateReport aggregate(const AggregateOptions& opt, const ProgressFn& progres
 }
 
 AggregateReport write_outputs(std::vector<TrialResult> trials, const fs::path& out, bool plots,
-                              const ProgressFn& progress) {
+                              const ProgressFn& progress, const std::vector<ExtraOutput>& extra) {
   auto say = [&](const std::string& msg) {
     if (progress) progress(msg);
   };
@@ -371,6 +371,10 @@ AggregateReport write_outputs(std::vector<TrialResult> trials, const fs::path& o
   files::write_file(staging.file("trials.csv"), csv.str(), "trials.csv");
   files::write_file(staging.file("summary.md"), md, "summary.md");
   files::write_file(staging.file("summary.json"), js, "summary.json");
+  for (const ExtraOutput& e : extra) {
+    files::write_file(staging.file(e.name), e.text, e.name);
+    names.push_back(e.name);
+  }
   if (plots) {
     say("drawing figures");
     for (std::string_view f : kFigureFiles) (void)staging.file(f);

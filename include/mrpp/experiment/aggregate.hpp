@@ -239,8 +239,14 @@ AggregateReport aggregate(const AggregateOptions& opt, const ProgressFn& progres
 
 /// The output half of `aggregate`, for trials already in memory (what `mrpp experiment` ran):
 /// sorts them, summarises them once and writes OUT/trials.csv, summary.md, summary.json and, if
-/// `plots`, the figures, as one set (see aggregate). `collected` stays empty.
+/// `plots`, the figures, as one set (see aggregate), together with `extra` files (name, text)
+/// the caller made beside the trials (noise.csv). `collected` stays empty.
+struct ExtraOutput {
+  std::string name;
+  std::string text;
+};
 AggregateReport write_outputs(std::vector<TrialResult> trials, const std::filesystem::path& out,
-                              bool plots, const ProgressFn& progress = {});
+                              bool plots, const ProgressFn& progress = {},
+                              const std::vector<ExtraOutput>& extra = {});
 
 }  // namespace mrpp::experiment
