@@ -278,7 +278,9 @@ bool CorridorPlanner::screen(const planning::PlanningContext& ctx,
     cap_for_ = ctx.map;
   }
   if (cap_ < 0) return false;
-  admission_.update(ctx, cap_, [this](const planning::RobotView& r) { return empty_map_route(r); });
+  admission_.update(
+      ctx, cap_, [this](const planning::RobotView& r) { return empty_map_route(r); },
+      opt_.admit_age_s, opt_.admit_count_in_way);
   bool any = false;
   for (planning::RobotView& r : view) {
     if (!admission_.held(r.id)) continue;
@@ -380,6 +382,15 @@ planning::PlannerInfo corridor_planner_info() {
           "admission control: at most this many robots pursue their tasks at once, oldest task "
           "first, the others hold where they stand (0: derived from the map; -1: no metering)",
           -1)
+      .declare_double(
+          "admit_age_s", [](S& s) -> double& { return s.corridor.admit_age_s; },
+          "admission order: below this task age (s) held robots that can go alone (no held robot "
+          "on their way) are admitted first, from it on strictly the oldest (0: always oldest)",
+          0.0)
+      .declare_bool(
+          "admit_count_in_way", [](S& s) -> bool& { return s.corridor.admit_count_in_way; },
+          "the admission cap counts robots admitted for standing in an admitted robot's way too "
+          "(false: only those admitted in order count)")
       .declare_double(
           "pass_slack_m", [](S& s) -> double& { return s.corridor.pass_slack_m; },
           "a robot standing on a branching node a few nodes ahead is driven round when that costs "

@@ -154,6 +154,12 @@ struct CorridorOptions {
   /// Admission control (corridor_admission.hpp): at most this many robots pursue their tasks at
   /// once, the others hold; 0: derived from the map; < 0: everyone (no metering).
   int admit_cap = 0;
+  /// Admission order (corridor_admission_order.hpp): below this task age (s) the held robots
+  /// that can go alone are admitted first; from it on, strictly the oldest. 0: always oldest.
+  double admit_age_s = 600.0;
+  /// The admission cap counts the robots admitted for standing in an admitted robot's way too:
+  /// it bounds the robots active in the corridor system, not only those let go by the order.
+  bool admit_count_in_way = true;
   /// Time window (s): a robot reserves its way, and asks for the corridors on it, only as far as
   /// it drives within this many seconds (corridor_time_windows.hpp); <= 0: its whole free way.
   double horizon_s = 30.0;

@@ -6,7 +6,9 @@
 // they pursue their tasks. The others hold where they stand, their goals hidden from deferral and
 // from the assignment (they look parked, so routes and claims go round them where the map
 // allows), until a place is free.
-//  - Grant order is task age: the oldest open task is admitted first (aging: no task starves).
+//  - Grant order: the oldest task whose robot can go alone (no held robot on its way) first, and
+//    any task older than an age limit before all (aging: no task starves);
+//    corridor_admission_order.hpp.
 //  - An admitted robot stays admitted until its task is done.
 //  - A held robot standing on an admitted robot's way (its empty-map route, which for a goal in a
 //    dead end is also its way back out) is admitted at once, over the cap: it must move anyway,
@@ -29,7 +31,12 @@ class CorridorAdmission {
   using Way = std::function<std::span<const NodeId>(const planning::RobotView&)>;
 
   /// Decides who is admitted at this instance (see the file comment); `cap` < 0: everyone.
-  void update(const planning::PlanningContext& ctx, int cap, const Way& way);
+  /// `age_limit_s`: below this task age the robots that can go alone go first
+  /// (corridor_admission_order.hpp); 0: strictly oldest first.
+  /// `count_in_way`: the cap counts robots admitted for standing in the way too (at least two
+  /// are admitted by the order all the same); otherwise only those admitted by the order.
+  void update(const planning::PlanningContext& ctx, int cap, const Way& way,
+              double age_limit_s = 0.0, bool count_in_way = false);
   /// Robots with a goal that are not admitted: hold where they stand.
   bool held(RobotId r) const { return r < held_.size() && held_[r] != 0; }
   bool admitted(RobotId r) const { return r < admitted_.size() && admitted_[r] != 0; }
@@ -42,8 +49,9 @@ class CorridorAdmission {
   /// Is v on the way of an admitted robot (at the last update)?
   bool on_admitted_way(NodeId v) const { return v < way_mark_.size() && way_mark_[v] != 0; }
 
-  /// The cap the map gives: 0.6 robots per dead-end row (rounded up), at least 2; -1 (no
-  /// metering) on maps without dead ends (docs/planners.md, "Corridor Planner", admission).
+  /// The cap the map gives: one robot per dead-end row, at least 2, for a cap that counts the
+  /// robots in the way too; -1 (no metering) on maps without dead ends, or where dead-end rows
+  /// hold under half the nodes (docs/planners.md, "Corridor Planner", admission).
   static int derived_cap(const map::Map& m);
 
   void reset() { admitted_.clear(); }

@@ -5,17 +5,20 @@
 #include <algorithm>
 
 #include "mrpp/map/map.hpp"
+#include "mrpp/planners/corridor_admission_order.hpp"
 
 namespace mrpp::planners {
 
 namespace {
 constexpr char kByAge = 1, kInTheWay = 2;  // how a robot was admitted
+constexpr int kMinByAge = 2;
 bool has_task(const planning::RobotView& r) {
   return r.goal != kNoNode && r.goal != r.at;
 }
 }  // namespace
 
-void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, const Way& way) {
+void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, const Way& way,
+                               double age_limit_s, bool count_in_way) {
   const std::size_t n = ctx.robots.size();
   admitted_.resize(n, 0);
   task_.resize(n, 0.0);
@@ -65,7 +68,12 @@ void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, co
   std::stable_sort(waiting.begin(), waiting.end(), [&](RobotId a, RobotId b) {
     return ctx.robots[a].task_start_time < ctx.robots[b].task_start_time;
   });
-  std::size_t next = 0;  // into waiting: the next by age to admit when there is room
+  // Who stands (or arrives) where: robots the next admission would have to bring along.
+  at_node_.assign(ctx.map->node_count(), kNoRobot);
+  for (const planning::RobotView& r : ctx.robots) {
+    at_node_[r.at] = r.id;
+    if (r.leaving != kNoNode) at_node_[r.leaving] = r.id;
+  }
   for (;;) {
     while (!frontier_.empty()) {
       const RobotId id = frontier_.back();
@@ -75,11 +83,15 @@ void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, co
       for (RobotId w : waiting)
         if (!admitted_[w] && in_the_way(ctx.robots[w])) admit(ctx.robots[w], kInTheWay);
     }
-    while (next < waiting.size() && admitted_[waiting[next]]) ++next;
-    // Only robots admitted by age count against the cap: those in the way are admitted while
-    // they are, and counting them would starve the oldest tasks. (Counting them too was
-    // measured: seeds 1-3, Clock House at 20/40 robots 108/104 tasks/h against 138/137.)
-    if (next == waiting.size() || by_age >= cap) break;
+    // With count_in_way the cap bounds every robot pursuing a task (the fleet in the corridor
+    // system), those admitted for standing in the way too; at least kMinByAge are admitted by
+    // the order below all the same, so the oldest tasks never starve behind robots in the way.
+    // Without it only those admitted by the order count.
+    const int counted = count_in_way ? static_cast<int>(count_) : by_age;
+    if (counted >= cap && (!count_in_way || by_age >= std::min(cap, kMinByAge))) break;
+    // The oldest that can go alone, unless one has waited too long (corridor_admission_order.hpp).
+    const std::size_t next = next_to_admit(ctx, waiting, admitted_, at_node_, way, age_limit_s);
+    if (next == waiting.size()) break;
     admit(ctx.robots[waiting[next]], kByAge);
   }
   for (RobotId w : waiting) held_[w] = !admitted_[w];
@@ -126,8 +138,10 @@ void CorridorAdmission::place_held(const planning::PlanningContext& ctx) {
 
 int CorridorAdmission::derived_cap(const map::Map& m) {
   // Dead-end rows are where extra robots only add waiting (a robot in a row blocks every robot
-  // going deeper). Measured on Clock House (17 rows), seed 1, 60 robots: a cap of 10 (0.6 per
-  // row) kept 128 tasks/h, 15 kept 117, none 58. Maps without dead ends are not metered.
+  // going deeper). One robot pursuing a task per row, counting those admitted for standing in
+  // the way (docs/results.md, Corridor Planner, dead-end farms: 0.8 and 1.0 per row measured;
+  // before the cap counted them, 0.6 per row of those admitted by age alone). Maps without dead
+  // ends are not metered.
   int dead_ends = 0;
   for (const map::Corridor& k : m.corridors())
     if ((k.end_a == k.nodes.front()) != (k.end_b == k.nodes.back())) ++dead_ends;
@@ -137,7 +151,7 @@ int CorridorAdmission::derived_cap(const map::Map& m) {
   for (const map::Corridor& k : m.corridors())
     if ((k.end_a == k.nodes.front()) != (k.end_b == k.nodes.back())) in_dead_ends += k.nodes.size();
   if (dead_ends == 0 || 2 * in_dead_ends < m.node_count()) return -1;
-  return std::max(2, (dead_ends * 3 + 4) / 5);
+  return std::max(2, dead_ends);
 }
 
 }  // namespace mrpp::planners
