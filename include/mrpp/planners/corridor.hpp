@@ -37,8 +37,9 @@
 // does not foresee (a new task can make a safe state unsafe: the check cannot know goals not yet
 // given).
 //
-// Admission control (corridor_admission.hpp) meters the fleet: at most a cap of robots, oldest
-// task first, pursue their tasks; the others hold off every admitted robot's way, their goals
+// Admission control (corridor_admission.hpp) meters the fleet: at most a cap of robots pursue
+// their tasks, those that can go alone first and any task held too long before all
+// (corridor_admission_order.hpp); the others hold off every admitted robot's way, their goals
 // hidden (BasePlanner::screen) so that deferral and the assignment above see them as parked.
 
 #include <cstdint>
