@@ -42,6 +42,10 @@ void CorridorPlanner::build_claim(const planning::RobotView& r, std::vector<Node
         route = detour->nodes;
     }
   }
+  if (!detour) {  // round a corridor held against it, just ahead (corridor/round_held.cpp)
+    detour = route_round_held(r, route);
+    if (detour) route = detour->nodes;
+  }
   if (route.empty()) {
     claim.push_back(r.at);
     route_len_[r.id] = 1;
@@ -276,6 +280,10 @@ bool CorridorPlanner::screen(const planning::PlanningContext& ctx,
   if (cap_for_ != ctx.map) {
     cap_ = opt_.admit_cap != 0 ? opt_.admit_cap : CorridorAdmission::derived_cap(*ctx.map);
     cap_for_ = ctx.map;
+    if (base_stall_s_ < 0) base_stall_s_ = stall_timeout();
+    set_stall_timeout(opt_.stall_from_corridors
+                          ? std::max(base_stall_s_, longest_through_corridor_drive_s(*ctx.map))
+                          : base_stall_s_);
   }
   if (cap_ < 0) return false;
   admission_.update(ctx, cap_, [this](const planning::RobotView& r) { return empty_map_route(r); });
@@ -384,6 +392,14 @@ planning::PlannerInfo corridor_planner_info() {
           "pass_slack_m", [](S& s) -> double& { return s.corridor.pass_slack_m; },
           "a robot standing on a branching node a few nodes ahead is driven round when that costs "
           "at most this many metres more (0: never)")
+      .declare_double(
+          "round_slack_m", [](S& s) -> double& { return s.corridor.round_slack_m; },
+          "a corridor just ahead held against the robot (the other way, or exclusively) is "
+          "driven round when that costs at most this many metres more (0: never)")
+      .declare_bool(
+          "stall_from_corridors", [](S& s) -> bool& { return s.corridor.stall_from_corridors; },
+          "deferral's stall timeout is at least the longest drive through a through corridor "
+          "(waiting for a convoy to clear a row is no stall)")
       .declare_double(
           "horizon_s", [](S& s) -> double& { return s.corridor.horizon_s; },
           "time window (s): robots reserve their way and ask for corridors only as far as they "

@@ -13,6 +13,13 @@
 namespace mrpp::planning {
 
 BasePlanner::BasePlanner(DeferralParams deferral) : s_(std::make_unique<State>(deferral)) {}
+
+void BasePlanner::set_stall_timeout(double s) {
+  s_->deferral.set_stall_timeout(s);
+}
+double BasePlanner::stall_timeout() const {
+  return s_->deferral.stall_timeout();
+}
 BasePlanner::~BasePlanner() = default;
 
 std::size_t BasePlanner::reused_filtered_routes() const {

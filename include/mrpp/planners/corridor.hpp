@@ -42,6 +42,7 @@
 // hidden (BasePlanner::screen) so that deferral and the assignment above see them as parked.
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -160,7 +161,18 @@ struct CorridorOptions {
   /// A robot standing on a branching node a few nodes ahead is driven round when the way round
   /// costs at most this many metres more (0: never).
   double pass_slack_m = 20.0;
+  /// A corridor just ahead (within the time window) that is held against the robot (the other
+  /// way, or exclusively) is driven round when the way round costs at most this many metres more
+  /// (0: never; corridor_round_held.cpp).
+  double round_slack_m = 20.0;
+  /// Deferral's stall timeout is at least the longest drive through a through corridor at its
+  /// speed limits (corridor/stall_time.cpp): waiting for a convoy to clear a row is no stall.
+  bool stall_from_corridors = true;
 };
+
+/// Seconds to drive the longest through corridor (both ends branching) end to end at its edges'
+/// speed limits; 0 when the map has none.
+double longest_through_corridor_drive_s(const map::Map& m);
 
 class CorridorPlanner final : public planning::BasePlanner {
  public:
@@ -179,6 +191,8 @@ class CorridorPlanner final : public planning::BasePlanner {
   const CorridorSafety& safety() const { return safety_; }
   const CorridorTable& table() const { return table_; }
   const CorridorAdmission& admission() const { return admission_; }
+  /// Deferral's stall timeout as this planner set it for the last map (for tests).
+  using BasePlanner::stall_timeout;
 
  protected:
   void plan_core(const planning::PlanningContext& ctx, planning::Plan& plan) override;
@@ -188,6 +202,10 @@ class CorridorPlanner final : public planning::BasePlanner {
 
  private:
   void build_claim(const planning::RobotView& r, std::vector<NodeId>& claim);
+  /// A way round the corridors on `route` that robot r could not be granted now (nullopt: none
+  /// within round_slack_m, or no such corridor ahead).
+  std::optional<routing::Route> route_round_held(const planning::RobotView& r,
+                                                 std::span<const NodeId> route);
   void release_finished_grants(const planning::PlanningContext& ctx);
   void assign(const planning::RobotView& r, planning::Plan& plan);
   bool step_aside(const planning::RobotView& r, planning::Plan& plan);
@@ -199,6 +217,7 @@ class CorridorPlanner final : public planning::BasePlanner {
   CorridorOptions opt_;
   CorridorAdmission admission_;
   const map::Map* cap_for_ = nullptr;
+  double base_stall_s_ = -1.0;  // the stall timeout as configured (before the map raises it)
   int cap_ = -1;
   CorridorTable table_;
   const map::Map* table_for_ = nullptr;
@@ -206,6 +225,7 @@ class CorridorPlanner final : public planning::BasePlanner {
   std::vector<std::vector<NodeId>> claims_;
   std::vector<std::size_t> route_len_;  // per robot: how much of its claim is its route
   std::vector<NodeId> path_;
+  routing::NodeSet round_;   // nodes of corridors held against a robot (route_round_held)
   routing::NodeSet parked_;  // nodes of robots standing with no goal (broken down, in service)
   std::vector<std::pair<int, int>> new_grants_;  // (corridor, direction) met along the path
   std::vector<std::size_t> grants_needed_;       // per path node: new grants needed up to it

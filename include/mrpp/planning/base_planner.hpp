@@ -71,6 +71,11 @@ class BasePlanner : public Planner {
   /// plan_core both see them as parked, and returns true. The default leaves the view unused.
   virtual bool screen(const PlanningContext& ctx, std::vector<RobotView>& view);
 
+  /// Deferral's stall timeout (DeferralParams::stall_timeout_s), for planners that derive it
+  /// from the map.
+  void set_stall_timeout(double s);
+  double stall_timeout() const;
+
   /// Sizes the buffers for this map and fleet and records who holds what (called by plan()).
   void begin_instance(const PlanningContext& ctx);
 

@@ -110,6 +110,9 @@ class DeferralResolver {
     history_.clear();
   }
   bool is_deferred(RobotId r) const { return r < deferred_.size() && deferred_[r].active; }
+  /// A planner that knows its map's waits are longer (a convoy clearing a long row) raises it.
+  void set_stall_timeout(double s) { params_.stall_timeout_s = s; }
+  double stall_timeout() const { return params_.stall_timeout_s; }
 
  private:
   struct Priority {
