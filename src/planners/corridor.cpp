@@ -182,7 +182,8 @@ void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan)
     // Standing where it is, the robot closes a cycle of waiting (typically: it waits on the way
     // out of a corridor whose holder waits for it). Then it steps aside, if it can, to the
     // nearest place from which it can finish.
-    if (!r.moving() && opt_.aside_nodes > 0 && !safety_.completable(r.id)) step_aside(r, plan);
+    if (!r.moving() && opt_.aside_nodes > 0 && !safety_.completable(r.id) && !outside_yields(r))
+      step_aside(r, plan);
     return;
   }
   if (stop == committed) {
@@ -400,6 +401,10 @@ planning::PlannerInfo corridor_planner_info() {
           "stall_from_corridors", [](S& s) -> bool& { return s.corridor.stall_from_corridors; },
           "deferral's stall timeout is at least the longest drive through a through corridor "
           "(waiting for a convoy to clear a row is no stall)")
+      .declare_bool(
+          "outside_yields", [](S& s) -> bool& { return s.corridor.outside_yields; },
+          "in a cycle of waiting between a robot in a corridor and robots on wide places outside "
+          "it, those outside step aside (false: the one inside may step deeper in)")
       .declare_double(
           "horizon_s", [](S& s) -> double& { return s.corridor.horizon_s; },
           "time window (s): robots reserve their way and ask for corridors only as far as they "

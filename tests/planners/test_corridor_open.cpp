@@ -1,5 +1,6 @@
-// The Corridor Planner on open (through-row) farms: driving round a row held the other way, and
-// the stall timeout derived from the map's through corridors. Hand-worked cases.
+// The Corridor Planner on open (through-row) farms: driving round a row held the other way, the
+// stall timeout derived from the map's through corridors, and who steps aside at a row's mouth.
+// Hand-worked cases.
 
 #include <gtest/gtest.h>
 
@@ -153,6 +154,47 @@ TEST(CorridorStallTime, ThePlannerRaisesTheStallTimeoutToTheLongestRowDrive) {
     CorridorPlanner p(o, d);
     p.plan(s.ctx(0.0));
     EXPECT_DOUBLE_EQ(p.stall_timeout(), c.expected) << c.configured << " " << c.from_corridors;
+  }
+}
+
+// A row r1..r3 (a through corridor between the branching nodes a2 and b2); w1, s1 and e1 are
+// dead ends. B has just finished a task at r2 and must go back out to w1; A, queued for the row,
+// stands on its mouth a2 with its goal at r3. B waits for A (standing on a2, on B's way) and A
+// for B (standing on r2): a cycle; B goes first (older task).
+//  - outside_yields on: B stands in the row, A outside it on a wide place, so B leaves stepping
+//    aside to A and stays; A steps aside to s1, the nearest node from which it can finish (off
+//    B's way, B then waits for nobody). Its claim runs back through a2 into the row.
+//  - off: B steps aside itself. No place before b2 is off A's claim (a2 r1 r2 r3) or lets it
+//    finish, so it drives deeper, r2 r3 b2, out of the far end; that takes the row eastwards,
+//    A's way, so A follows as far as r1 (r2 is B's), a convoy.
+//  - on, but B has stood in the cycle 10 s already (idle since 0, now 10): as off.
+const char* const kMouth = R"(
+w1-----a2-----r1-----r2-----r3-----b2-----e1
+       |
+       s1
+)";
+
+TEST(CorridorOutsideYields, TheRobotOnTheWidePlaceStepsAsideNotTheOneInTheRow) {
+  struct Case {
+    bool yields;
+    double now;
+    Names b_path, a_path;
+  };
+  for (const Case& c :
+       {Case{true, 0.0, {}, {"a2", "s1"}}, Case{false, 0.0, {"r2", "r3", "b2"}, {"a2", "r1"}},
+        Case{true, 10.0, {"r2", "r3", "b2"}, {"a2", "r1"}}}) {
+    Scene s(kMouth);
+    const RobotId b = s.add("B", "r2", "w1", 0.0);
+    const RobotId a = s.add("A", "a2", "r3", 1.0);
+    DeferralParams d;
+    d.enabled = false;
+    CorridorOptions o;
+    o.horizon_s = 0.0;
+    o.outside_yields = c.yields;
+    CorridorPlanner p(o, d);
+    const Plan plan = p.plan(s.ctx(c.now));
+    EXPECT_EQ(s.names(plan.paths[b]), c.b_path) << c.yields << " " << c.now;
+    EXPECT_EQ(s.names(plan.paths[a]), c.a_path) << c.yields << " " << c.now;
   }
 }
 

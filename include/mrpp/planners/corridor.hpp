@@ -168,6 +168,9 @@ struct CorridorOptions {
   /// Deferral's stall timeout is at least the longest drive through a through corridor at its
   /// speed limits (corridor/stall_time.cpp): waiting for a convoy to clear a row is no stall.
   bool stall_from_corridors = true;
+  /// In a cycle of waiting between a robot inside a corridor and robots on wide places outside
+  /// it, the ones outside step aside, not the one inside (corridor/outside_yields.cpp).
+  bool outside_yields = true;
 };
 
 /// Seconds to drive the longest through corridor (both ends branching) end to end at its edges'
@@ -209,6 +212,10 @@ class CorridorPlanner final : public planning::BasePlanner {
   void release_finished_grants(const planning::PlanningContext& ctx);
   void assign(const planning::RobotView& r, planning::Plan& plan);
   bool step_aside(const planning::RobotView& r, planning::Plan& plan);
+  /// Robot r stands in a corridor and every robot it waits for stands still on a wide place
+  /// outside corridors with a task of its own: those step back there, r does not step deeper in
+  /// (corridor/outside_yields.cpp; CorridorOptions::outside_yields).
+  bool outside_yields(const planning::RobotView& r);
   /// Marks nodes as on robot r's path this instance.
   void take(RobotId r, std::span<const NodeId> nodes);
   /// Grants held and robots refused one, for the trace.
@@ -231,6 +238,7 @@ class CorridorPlanner final : public planning::BasePlanner {
   std::vector<std::size_t> grants_needed_;       // per path node: new grants needed up to it
   std::size_t sized_robots_ = 0;
   std::vector<NodeId> parent_, bfs_, side_claim_;
+  std::vector<RobotId> waits_;  // scratch for outside_yields
   std::vector<RobotId> taken_;  // per node: the robot whose path (or kept path) has it
   std::vector<NodeId> taken_list_;
   std::vector<std::vector<NodeId>> last_path_, commit_;
