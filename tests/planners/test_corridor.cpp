@@ -31,74 +31,20 @@
 #include "mrpp/routing/permissions.hpp"
 #include "support/ascii_map.hpp"
 #include "support/graph_paths.hpp"
+#include "support/random_maps.hpp"
+#include "support/scene.hpp"
 
 namespace {
 
-using mrpp::kNoNode;
-using mrpp::kNoRobot;
-using mrpp::NodeId;
-using mrpp::RobotId;
-using mrpp::map::Map;
+using namespace mrpp::test::scene_names;  // NOLINT(google-build-using-namespace)
 using mrpp::planners::CorridorOptions;
 using mrpp::planners::CorridorPlanner;
 using mrpp::planners::CorridorSafety;
 using mrpp::planners::CorridorTable;
-using mrpp::planning::DeferralParams;
-using mrpp::planning::Plan;
-using mrpp::planning::PlanningContext;
-using mrpp::planning::RobotView;
-using Names = std::vector<std::string>;
 
-struct RobotSetup {
-  std::string name{}, at{}, goal{};
-  std::string leaving{};
-  double task_start = 0.0;
-  bool planned = false;
-};
-
-class Scene {
- public:
-  explicit Scene(const std::string& picture)
-      : map_(mrpp::test::ascii_map("corridor test", picture)),
-        perms_(mrpp::routing::EdgePermissions::all(map_)) {}
-  RobotId add(const RobotSetup& s) {
-    names_.push_back(s.name);
-    profiles_.push_back({});
-    RobotView v;
-    v.id = static_cast<RobotId>(robots_.size());
-    v.name = &names_.back();
-    v.profile = &profiles_.back();
-    v.permissions = &perms_;
-    v.at = id(s.at);
-    v.leaving = s.leaving.empty() ? kNoNode : id(s.leaving);
-    v.goal = s.goal.empty() ? kNoNode : id(s.goal);
-    v.task_start_time = s.task_start;
-    v.planned_for_task = s.planned;
-    robots_.push_back(v);
-    return v.id;
-  }
-  /// Moves a robot (between instances, as the simulator would).
-  void place(RobotId r, const std::string& at, const std::string& leaving = "") {
-    robots_[r].at = id(at);
-    robots_[r].leaving = leaving.empty() ? kNoNode : id(leaving);
-    robots_[r].planned_for_task = true;
-  }
-  PlanningContext ctx(double t = 0.0) const { return {&map_, t, robots_}; }
-  NodeId id(const std::string& n) const { return map_.node_id(n); }
-  Names names(const std::vector<NodeId>& nodes) const {
-    Names out;
-    for (NodeId n : nodes) out.push_back(map_.node(n).name);
-    return out;
-  }
-  const Map& map() const { return map_; }
-
- private:
-  Map map_;
-  mrpp::routing::EdgePermissions perms_;
-  std::deque<std::string> names_;
-  std::deque<mrpp::routing::RobotProfile> profiles_;
-  std::vector<RobotView> robots_;
-};
+// The scene scaffold (tests/support/scene.hpp), under the names these cases have always used.
+using RobotSetup = mrpp::test::RobotSetup;
+using Scene = mrpp::test::Scene;
 
 // Without a time window (horizon_s 0) unless asked: robots reserve their whole free way, which is
 // what the hand working below follows; the time-window cases set one.
@@ -426,26 +372,10 @@ TEST(CorridorPassing, ARobotGoesRoundOneStandingOnABranchingNodeWhenTheWayRoundI
 
 // ---- 3. the safety model against brute force ------------------------------------------------
 
-// A random connected map of 7..12 nodes: a random tree with one or two chords, so it has dead
+// A random connected map of 7..12 nodes: a random tree with up to two chords, so it has dead
 // ends, through corridors and branching nodes.
 Map random_map(std::mt19937& rng) {
-  std::uniform_int_distribution<int> size(7, 12);
-  const int n = size(rng);
-  mrpp::map::MapBuilder b("random corridor map");
-  for (int i = 0; i < n; ++i) b.add_node(fmt::format("n{}", i), 3.0 * (i % 4), 3.0 * (i / 4));
-  std::set<std::pair<int, int>> edges;
-  for (int i = 1; i < n; ++i) {
-    const int j = std::uniform_int_distribution<int>(0, i - 1)(rng);
-    edges.insert({j, i});
-  }
-  const int chords = std::uniform_int_distribution<int>(0, 2)(rng);
-  for (int k = 0; k < chords; ++k) {
-    const int i = std::uniform_int_distribution<int>(0, n - 1)(rng);
-    const int j = std::uniform_int_distribution<int>(0, n - 1)(rng);
-    if (i != j) edges.insert({std::min(i, j), std::max(i, j)});
-  }
-  for (auto [i, j] : edges) b.add_two_way_edge(fmt::format("n{}", i), fmt::format("n{}", j));
-  return std::move(b).build();
+  return mrpp::test::random_tree_map(rng, "random corridor map", 7, 12, 2);
 }
 
 using mrpp::test::bfs_path;

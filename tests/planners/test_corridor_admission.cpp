@@ -24,32 +24,18 @@
 #include "mrpp/routing/permissions.hpp"
 #include "support/ascii_map.hpp"
 #include "support/graph_paths.hpp"
+#include "support/random_maps.hpp"
+#include "support/scene.hpp"
 
 namespace {
 
-using mrpp::kNoNode;
-using mrpp::NodeId;
-using mrpp::RobotId;
-using mrpp::map::Map;
+using namespace mrpp::test::scene_names;  // NOLINT(google-build-using-namespace)
 using mrpp::planners::CorridorAdmission;
-using mrpp::planning::PlanningContext;
-using mrpp::planning::RobotView;
 
 // A random connected map of 8..16 nodes: a random tree (so dead-end rows and branching nodes)
 // with up to one chord.
 Map random_map(std::mt19937& rng) {
-  const int n = std::uniform_int_distribution<int>(8, 16)(rng);
-  mrpp::map::MapBuilder b("random admission map");
-  for (int i = 0; i < n; ++i) b.add_node(fmt::format("n{}", i), 3.0 * (i % 4), 3.0 * (i / 4));
-  std::set<std::pair<int, int>> edges;
-  for (int i = 1; i < n; ++i) edges.insert({std::uniform_int_distribution<int>(0, i - 1)(rng), i});
-  if (std::uniform_int_distribution<int>(0, 1)(rng) == 1) {
-    const int i = std::uniform_int_distribution<int>(0, n - 1)(rng);
-    const int j = std::uniform_int_distribution<int>(0, n - 1)(rng);
-    if (i != j) edges.insert({std::min(i, j), std::max(i, j)});
-  }
-  for (auto [i, j] : edges) b.add_two_way_edge(fmt::format("n{}", i), fmt::format("n{}", j));
-  return std::move(b).build();
+  return mrpp::test::random_tree_map(rng, "random admission map", 8, 16, 1);
 }
 
 using mrpp::test::bfs_path;

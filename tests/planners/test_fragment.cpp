@@ -36,90 +36,36 @@
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
 #include "support/ascii_map.hpp"
+#include "support/scene.hpp"
 
 namespace {
 
-using mrpp::kNoNode;
-using mrpp::kNoRobot;
-using mrpp::NodeId;
-using mrpp::RobotId;
-using mrpp::map::Map;
+using namespace mrpp::test::scene_names;  // NOLINT(google-build-using-namespace)
 using mrpp::planners::FragmentMetric;
 using mrpp::planners::FragmentOptions;
 using mrpp::planners::FragmentPlanner;
 using mrpp::planners::PassRule;
-using mrpp::planning::DeferralParams;
-using mrpp::planning::Plan;
-using mrpp::planning::PlanningContext;
-using mrpp::planning::RobotView;
 using mrpp::test::AsciiMapOptions;
 using mrpp::test::pair_key;
-using Names = std::vector<std::string>;
 
 // ---- scaffolding ------------------------------------------------------------------------------
 
-struct RobotSetup {
-  std::string name{}, at{}, goal{};  ///< goal "" : none
-  double speed = 1.0;
-  std::string leaving{};  ///< "" : at rest
-  double remaining_length = 0.0, remaining_time = 0.0;
-  bool planned = false;
-  double idle_since = 0.0, task_start = 0.0;
-};
+using mrpp::test::RobotSetup;
 
-/// A planning instance drawn by hand.
-class Scene {
+/// A planning instance drawn by hand (tests/support/scene.hpp); robots run at 1 m/s unless set.
+class Scene : public mrpp::test::Scene {
  public:
   explicit Scene(const std::string& picture, const AsciiMapOptions& o = {})
-      : map_(mrpp::test::ascii_map("fp test", picture, o)),
-        perms_(mrpp::routing::EdgePermissions::all(map_)) {}
+      : mrpp::test::Scene(picture, o) {}
 
-  RobotId add(const RobotSetup& s) {
-    names_.push_back(s.name);
-    profiles_.push_back({});
-    profiles_.back().speed = s.speed;
-    RobotView v;
-    v.id = static_cast<RobotId>(robots_.size());
-    v.name = &names_.back();
-    v.profile = &profiles_.back();
-    v.permissions = &perms_;
-    v.at = id(s.at);
-    v.leaving = s.leaving.empty() ? kNoNode : id(s.leaving);
-    v.remaining_length = s.remaining_length;
-    v.remaining_time = s.remaining_time;
-    v.goal = s.goal.empty() ? kNoNode : id(s.goal);
-    v.planned_for_task = s.planned;
-    v.idle_since = s.idle_since;
-    v.task_start_time = s.task_start;
-    robots_.push_back(v);
-    return v.id;
-  }
-  RobotView& robot(RobotId r) { return robots_[r]; }
-  PlanningContext ctx(double t = 0.0) const { return {&map_, t, robots_}; }
-  const Map& map() const { return map_; }
-  NodeId id(const std::string& n) const { return map_.node_id(n); }
-  Names names(const std::vector<NodeId>& nodes) const {
-    Names out;
-    for (NodeId n : nodes) out.push_back(map_.node(n).name);
-    return out;
-  }
-  /// Node names sorted by name (for sets such as the critical points).
-  Names sorted(const std::vector<NodeId>& nodes) const {
-    Names out = names(nodes);
-    std::sort(out.begin(), out.end());
-    return out;
+  RobotId add(RobotSetup s) {
+    if (!s.speed) s.speed = 1.0;
+    return mrpp::test::Scene::add(s);
   }
   std::string owner(const FragmentPlanner& fp, const std::string& node) const {
     const RobotId r = fp.last_owner(id(node));
-    return r == kNoRobot ? "-" : names_[r];
+    return r == kNoRobot ? "-" : robot_name(r);
   }
-
- private:
-  Map map_;
-  mrpp::routing::EdgePermissions perms_;
-  std::deque<std::string> names_;
-  std::deque<mrpp::routing::RobotProfile> profiles_;
-  std::vector<RobotView> robots_;
 };
 
 // The safety invariant: the shared plan checker (mrpp/planning/plan_check.hpp).

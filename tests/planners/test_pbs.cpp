@@ -23,21 +23,16 @@
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/fleet.hpp"
 #include "mrpp/sim/simulator.hpp"
+#include "support/scene.hpp"
 
 namespace {
 
-using mrpp::NodeId;
-using mrpp::RobotId;
-using mrpp::map::Map;
+using namespace mrpp::test::scene_names;  // NOLINT(google-build-using-namespace)
 using mrpp::map::MapBuilder;
 using mrpp::planners::PbsParams;
 using mrpp::planners::PbsPlanner;
 using mrpp::planners::PbsRule;
 using mrpp::planners::PbsSearch;
-using mrpp::planning::Plan;
-using mrpp::planning::PlanningContext;
-using mrpp::planning::RobotView;
-using Names = std::vector<std::string>;
 
 struct NodeSpec {
   const char* name;
@@ -52,35 +47,16 @@ Map build_map(std::initializer_list<NodeSpec> nodes,
   return std::move(b).build();
 }
 
-/// A planning instance by hand: robots r0, r1, ... at rest on the nodes given.
-class Scene {
+/// A planning instance by hand (tests/support/scene.hpp): robots r0, r1, ... at rest on the
+/// nodes given.
+class Scene : public mrpp::test::Scene {
  public:
-  explicit Scene(Map m) : map_(std::move(m)), perms_(mrpp::routing::EdgePermissions::all(map_)) {}
+  explicit Scene(Map m) : mrpp::test::Scene(std::move(m)) {}
 
   void add(const std::string& at, const std::string& goal) {
-    names_.push_back(fmt::format("r{}", robots_.size()));
-    RobotView v;
-    v.id = static_cast<RobotId>(robots_.size());
-    v.name = &names_.back();
-    v.profile = &profile_;
-    v.permissions = &perms_;
-    v.at = map_.node_id(at);
-    v.goal = goal.empty() ? mrpp::kNoNode : map_.node_id(goal);
-    robots_.push_back(v);
+    mrpp::test::Scene::add({fmt::format("r{}", robots().size()), at, goal});
   }
-  PlanningContext ctx() const { return {&map_, 0.0, robots_}; }
-  Names path(const Plan& plan, RobotId id) const {
-    Names out;
-    for (NodeId n : plan.paths[id]) out.push_back(map_.node(n).name);
-    return out;
-  }
-
- private:
-  Map map_;
-  mrpp::routing::EdgePermissions perms_;
-  mrpp::routing::RobotProfile profile_;
-  std::deque<std::string> names_;
-  std::vector<RobotView> robots_;
+  Names path(const Plan& plan, RobotId id) const { return names(plan.paths[id]); }
 };
 
 PbsPlanner make_pbs(int max_attempts = PbsParams{}.max_attempts,

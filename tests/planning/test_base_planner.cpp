@@ -21,16 +21,13 @@
 #include "mrpp/routing/permissions.hpp"
 #include "mrpp/routing/route_search.hpp"
 #include "support/ascii_map.hpp"
+#include "support/scene.hpp"
 
 namespace {
 
-using mrpp::kNoNode;
-using mrpp::NodeId;
-using mrpp::RobotId;
+using namespace mrpp::test::scene_names;  // NOLINT(google-build-using-namespace)
 using mrpp::planning::BasePlanner;
 using mrpp::planning::Heuristic;
-using mrpp::planning::PlanningContext;
-using mrpp::planning::RobotView;
 
 /// BasePlanner with its protected building blocks made public; no deferral.
 class ExposedPlanner : public BasePlanner {
@@ -95,8 +92,6 @@ class Fleet {
   std::deque<mrpp::routing::RobotProfile> profiles_;
   std::vector<RobotView> views_;
 };
-
-using Names = std::vector<std::string>;
 
 // ---- GetGroups ----------------------------------------------------------------------------------
 

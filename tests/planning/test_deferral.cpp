@@ -14,57 +14,34 @@
 #include "mrpp/routing/permissions.hpp"
 #include "mrpp/routing/route_search.hpp"
 #include "support/ascii_map.hpp"
+#include "support/scene.hpp"
 
 namespace {
 
-using mrpp::kNoNode;
-using mrpp::kNoRobot;
-using mrpp::NodeId;
-using mrpp::RobotId;
+using namespace mrpp::test::scene_names;  // NOLINT(google-build-using-namespace)
 using mrpp::planning::DeadlockKind;
 using mrpp::planning::DeadlockResolution;
-using mrpp::planning::DeferralParams;
 using mrpp::planning::DeferralResolver;
 using mrpp::planning::DeferralResult;
-using mrpp::planning::PlanningContext;
-using mrpp::planning::RobotView;
 
-struct RobotSetup {
-  std::string name{}, at{}, goal{};  ///< goal "": none (parked)
-  double idle_since = 0.0;
-};
+using mrpp::test::RobotSetup;
 
-class Scene {
+/// A scene (tests/support/scene.hpp) whose robots are all planned for their tasks, driven
+/// through the resolver directly.
+class Scene : public mrpp::test::Scene {
  public:
-  explicit Scene(const std::string& picture)
-      : map_(mrpp::test::ascii_map("deferral test", picture)),
-        perms_(mrpp::routing::EdgePermissions::all(map_)),
-        search_(map_) {}
+  explicit Scene(const std::string& picture) : mrpp::test::Scene(picture), search_(map()) {}
 
-  RobotId add(const RobotSetup& s) {
-    names_.push_back(s.name);
-    profiles_.push_back({});
-    RobotView v;
-    v.id = static_cast<RobotId>(robots_.size());
-    v.name = &names_.back();
-    v.profile = &profiles_.back();
-    v.permissions = &perms_;
-    v.at = id(s.at);
-    v.goal = s.goal.empty() ? kNoNode : id(s.goal);
-    v.planned_for_task = true;
-    v.idle_since = s.idle_since;
-    robots_.push_back(v);
-    return v.id;
+  RobotId add(RobotSetup s) {
+    s.planned = true;
+    return mrpp::test::Scene::add(s);
   }
-  RobotView& robot(RobotId r) { return robots_[r]; }
-  NodeId id(const std::string& n) const { return map_.node_id(n); }
-  std::string name(NodeId n) const { return n == kNoNode ? "-" : map_.node(n).name; }
 
   /// One planning instance at time t.
   DeferralResult update(DeferralResolver& resolver, double t) {
-    holder_.assign(map_.node_count(), kNoRobot);
-    routes_.assign(robots_.size(), {});
-    for (const RobotView& r : robots_) {
+    holder_.assign(map().node_count(), kNoRobot);
+    routes_.assign(robots().size(), {});
+    for (const RobotView& r : robots()) {
       holder_[r.at] = r.id;
       if (r.goal == kNoNode || r.goal == r.at) continue;
       mrpp::routing::SearchOptions o;
@@ -74,24 +51,18 @@ class Scene {
     const DeferralResolver::DesiredRoute desired = [this](const RobotView& r) {
       return std::span<const NodeId>(routes_[r.id]);
     };
-    const PlanningContext ctx{&map_, t, robots_};
-    return resolver.update(ctx, holder_, search_, desired);
+    return resolver.update(ctx(t), holder_, search_, desired);
   }
 
   /// The deferrals as "robot->node" texts.
   std::vector<std::string> deferrals(const DeferralResult& d) const {
     std::vector<std::string> out;
-    for (auto [r, n] : d.deferrals) out.push_back(names_[r] + "->" + name(n));
+    for (auto [r, n] : d.deferrals) out.push_back(robot_name(r) + "->" + name(n));
     return out;
   }
 
  private:
-  mrpp::map::Map map_;
-  mrpp::routing::EdgePermissions perms_;
   mrpp::routing::RouteSearch search_;
-  std::deque<std::string> names_;
-  std::deque<mrpp::routing::RobotProfile> profiles_;
-  std::vector<RobotView> robots_;
   std::vector<RobotId> holder_;
   std::vector<std::vector<NodeId>> routes_;
 };
