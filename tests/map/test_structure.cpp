@@ -64,13 +64,14 @@ std::vector<std::set<NodeId>> undirected(const Map& m) {
   return adj;
 }
 
-// Connected components among the nodes `keep` allows.
-int components(const std::vector<std::set<NodeId>>& adj, const std::vector<char>& keep) {
+// The connected components among the nodes `keep` allows, by their smallest node.
+std::vector<std::set<NodeId>> component_sets(const std::vector<std::set<NodeId>>& adj,
+                                             const std::vector<char>& keep) {
+  std::vector<std::set<NodeId>> out;
   std::vector<char> seen(adj.size(), 0);
-  int count = 0;
   for (NodeId s = 0; s < adj.size(); ++s) {
     if (!keep[s] || seen[s]) continue;
-    ++count;
+    std::set<NodeId> part{s};
     std::vector<NodeId> todo{s};
     seen[s] = 1;
     while (!todo.empty()) {
@@ -79,12 +80,18 @@ int components(const std::vector<std::set<NodeId>>& adj, const std::vector<char>
       for (NodeId v : adj[u]) {
         if (keep[v] && !seen[v]) {
           seen[v] = 1;
+          part.insert(v);
           todo.push_back(v);
         }
       }
     }
+    out.push_back(std::move(part));
   }
-  return count;
+  return out;
+}
+
+int components(const std::vector<std::set<NodeId>>& adj, const std::vector<char>& keep) {
+  return static_cast<int>(component_sets(adj, keep).size());
 }
 
 double hop(const Map& m, NodeId a, NodeId b) {
@@ -153,26 +160,7 @@ TEST(MapStructure, CorridorsAreTheMaximalChainsOfLowDegreeNodes) {
     for (NodeId v = 0; v < m.node_count(); ++v) chain[v] = adj[v].size() == 1 || adj[v].size() == 2;
 
     // Brute force: the chains are the components of the graph the chain nodes induce.
-    std::vector<std::set<NodeId>> expected;
-    std::vector<char> seen(m.node_count(), 0);
-    for (NodeId s = 0; s < m.node_count(); ++s) {
-      if (!chain[s] || seen[s]) continue;
-      std::set<NodeId> part{s};
-      std::vector<NodeId> todo{s};
-      seen[s] = 1;
-      while (!todo.empty()) {
-        const NodeId u = todo.back();
-        todo.pop_back();
-        for (NodeId v : adj[u]) {
-          if (chain[v] && !seen[v]) {
-            seen[v] = 1;
-            part.insert(v);
-            todo.push_back(v);
-          }
-        }
-      }
-      expected.push_back(part);
-    }
+    std::vector<std::set<NodeId>> expected = component_sets(adj, chain);
     std::vector<std::set<NodeId>> got;
     for (const auto& c : m.corridors()) got.emplace_back(c.nodes.begin(), c.nodes.end());
     std::sort(expected.begin(), expected.end());
