@@ -34,6 +34,47 @@ std::size_t utf8_length(std::string_view s, std::size_t i) {
   return n;
 }
 
+/// Where an escaped text goes: quoted()/one_line() messages, JSON or YAML double-quoted strings.
+enum class Dialect { kMessage, kJson, kYaml };
+
+/// The escape of a control byte (or, in messages, DEL or a byte that is not UTF-8): newline and tab
+/// by name, return too except in YAML (map files have always spelt it \x0D), any other by its
+/// code: \x1b in messages, \u001b in JSON, \x1B in YAML.
+void append_control_escape(std::string& out, unsigned char u, Dialect d) {
+  if (u == '\n') {
+    out += "\\n";
+  } else if (u == '\t') {
+    out += "\\t";
+  } else if (u == '\r' && d != Dialect::kYaml) {
+    out += "\\r";
+  } else if (d == Dialect::kJson) {
+    out += fmt::format("\\u{:04x}", u);
+  } else {
+    out += d == Dialect::kYaml ? fmt::format("\\x{:02X}", u) : fmt::format("\\x{:02x}", u);
+  }
+}
+
+/// `s` between double quotes, with quotes, backslashes and control characters (in YAML also DEL)
+/// escaped; other bytes as they are.
+std::string double_quoted(std::string_view s, Dialect d) {
+  std::string out;
+  out.reserve(s.size() + 2);
+  out += '"';
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (u < 0x20 || (d == Dialect::kYaml && u == 0x7F)) {
+      append_control_escape(out, u, d);
+    } else {
+      out += c;
+    }
+  }
+  out += '"';
+  return out;
+}
+
 void append_escaped(std::string& out, std::string_view s, std::size_t max, bool quote) {
   std::size_t i = 0;
   while (i < s.size() && i < max) {
@@ -48,19 +89,7 @@ void append_escaped(std::string& out, std::string_view s, std::size_t max, bool 
     }
     ++i;
     if (n == 0 || u < 0x20 || u == 0x7F) {
-      switch (c) {
-        case '\n':
-          out += "\\n";
-          break;
-        case '\r':
-          out += "\\r";
-          break;
-        case '\t':
-          out += "\\t";
-          break;
-        default:
-          out += fmt::format("\\x{:02x}", u);
-      }
+      append_control_escape(out, u, Dialect::kMessage);
     } else if (quote && (c == '\'' || c == '\\')) {
       out += '\\';
       out += c;
@@ -84,6 +113,14 @@ std::string one_line(std::string_view s, std::size_t max) {
   std::string out;
   append_escaped(out, s, max, false);
   return out;
+}
+
+std::string json_string(std::string_view s) {
+  return double_quoted(s, Dialect::kJson);
+}
+
+std::string yaml_double_quoted(std::string_view s) {
+  return double_quoted(s, Dialect::kYaml);
 }
 
 std::optional<std::size_t> invalid_utf8_at(std::string_view s) {

@@ -459,34 +459,15 @@ std::string yaml_double(double v) {
 std::string yaml_string(std::string_view s) {
   bool control = false;
   for (char c : s) control = control || static_cast<unsigned char>(c) < 0x20 || c == 0x7F;
+  if (control) return text::yaml_double_quoted(s);
   std::string out;
   out.reserve(s.size() + 2);
-  if (!control) {
-    out += '\'';
-    for (char c : s) {
-      if (c == '\'') out += '\'';
-      out += c;
-    }
-    out += '\'';
-    return out;
-  }
-  out += '"';
+  out += '\'';
   for (char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (u < 0x20 || u == 0x7F) {
-      out += fmt::format("\\x{:02X}", u);
-    } else {
-      out += c;
-    }
+    if (c == '\'') out += '\'';
+    out += c;
   }
-  out += '"';
+  out += '\'';
   return out;
 }
 

@@ -5,39 +5,6 @@
 
 namespace mrpp::sim::detail {
 
-std::string json_string(std::string_view s) {
-  std::string out;
-  out.reserve(s.size() + 2);
-  out += '"';
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<int>(c));
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
-  return out;
-}
-
 void TraceWriter::header(const map::Map& m, const std::vector<char>& edge_in_trace,
                          std::string_view planner, std::uint64_t seed, double duration,
                          const std::vector<RobotSpec>& fleet, const std::vector<NodeId>& starts,

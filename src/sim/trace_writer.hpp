@@ -7,13 +7,13 @@
 #include <string_view>
 #include <vector>
 
+#include "mrpp/core/text.hpp"
 #include "mrpp/map/map.hpp"
 #include "mrpp/sim/fleet.hpp"
 
 namespace mrpp::sim::detail {
 
-/// `s` as a JSON string literal, quotes included.
-std::string json_string(std::string_view s);
+using text::json_string;
 
 class TraceWriter {
  public:

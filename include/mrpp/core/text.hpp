@@ -19,6 +19,14 @@ std::string quoted(std::string_view s, std::size_t max = 60);
 /// `s` with the same escapes as quoted() but no quotes, cut to `max` bytes: for a whole message.
 std::string one_line(std::string_view s, std::size_t max = 1000);
 
+/// `s` as a JSON string literal, quotes included: quotes, backslashes and control characters
+/// escaped (\n, \u001b); other bytes as they are.
+std::string json_string(std::string_view s);
+
+/// `s` as a YAML double-quoted scalar: quotes, backslashes, control characters and DEL escaped
+/// (\n, \t, \x1B); other bytes as they are.
+std::string yaml_double_quoted(std::string_view s);
+
 /// Offset of the first byte of `s` that does not start a valid UTF-8 sequence (overlong forms,
 /// surrogates and code points past U+10FFFF are invalid), or nullopt if all of `s` is valid.
 std::optional<std::size_t> invalid_utf8_at(std::string_view s);
