@@ -41,9 +41,9 @@ std::vector<double> parse_probability_list(const std::string& text, const std::s
 void write_noise_csv(std::ostream& out, const ExperimentSpec& spec,
                      const std::vector<TrialResult>& results,
                      const std::vector<sim::NoiseMetrics>& noise) {
-  out << "map,noise,delay_p,planner,robots,seed,duration_s,throughput,collisions,delays,"
-         "delay_time_s,dwells,dwell_time_s,breakdowns,permanent_failures,tasks_lost,"
-         "repair_time_s,late_wait_s,throughput_without_noise,throughput_loss\n";
+  out << "map,noise,delay_p,planner,robots,seed,duration_s,throughput,collisions";
+  sim::for_each_noise_field({}, [&](const char* name, auto) { out << ',' << name; });
+  out << ",throughput_without_noise,throughput_loss\n";
   const std::vector<TrialSpec> trials = expand_trials(spec);
   // Names are quoted as trials.csv quotes them (RFC 4180) when they hold a comma or a quote.
   auto field = [](const std::string& s) {
@@ -56,14 +56,16 @@ void write_noise_csv(std::ostream& out, const ExperimentSpec& spec,
     const TrialSpec& t = trials[i];
     const sim::NoiseConfig& c = spec.noise.at(t.noise);
     const sim::NoiseMetrics& n = noise[i];
-    out << fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", field(spec.map->name()),
-        field(c.label()), c.delay_p, t.planner, t.robots, t.seed, spec.duration_s,
-        results[i].throughput, results[i].collisions_total(), n.delays, n.delay_time_s, n.dwells,
-        n.dwell_time_s, n.breakdowns, n.permanent_failures, n.tasks_lost, n.repair_time_s,
-        n.late_wait_s, results[i].throughput_without_noise,
-        std::isnan(results[i].throughput_loss) ? std::string("nan")
-                                               : fmt::format("{}", results[i].throughput_loss));
+    std::string row =
+        fmt::format("{},{},{},{},{},{},{},{},{}", field(spec.map->name()), field(c.label()),
+                    c.delay_p, t.planner, t.robots, t.seed, spec.duration_s, results[i].throughput,
+                    results[i].collisions_total());
+    sim::for_each_noise_field(n,
+                              [&](const char*, auto value) { row += fmt::format(",{}", value); });
+    const double loss = results[i].throughput_loss;
+    row += fmt::format(",{},{}\n", results[i].throughput_without_noise,
+                       std::isnan(loss) ? std::string("nan") : fmt::format("{}", loss));
+    out << row;
   }
 }
 

@@ -11,14 +11,6 @@ namespace mrpp::sim {
 
 namespace {
 
-// Bounds of the settings (docs/experiments.md lists them with the flags).
-constexpr double kMaxDelayFactor = 100.0;
-constexpr double kMaxPauseS = 3600.0;
-constexpr double kMaxSpeedNoise = 1.0;
-constexpr double kMaxDwellS = 3600.0;
-constexpr double kMaxBreakdownRate = 100.0;  // per robot-hour
-constexpr double kMinRepairS = 1.0, kMaxRepairS = 86400.0;
-
 void check(double v, double lo, double hi, const char* flag) {
   if (!std::isfinite(v) || v < lo || v > hi)
     throw ConfigError(fmt::format("{} must be a number from {} to {}, got {}", flag, lo, hi, v));
@@ -59,39 +51,21 @@ std::string NoiseConfig::label() const {
 }
 
 void validate_noise(const NoiseConfig& c) {
-  check(c.delay_p, 0.0, 1.0, "--delay-p");
-  check(c.delay_factor, 1.0, kMaxDelayFactor, "--delay-factor");
-  check(c.delay_pause_s, 0.0, kMaxPauseS, "--delay-pause");
-  check(c.speed_noise, 0.0, kMaxSpeedNoise, "--speed-noise");
-  check(c.dwell_s, 0.0, kMaxDwellS, "--dwell");
-  check(c.dwell_random_s, 0.0, kMaxDwellS, "--dwell-random");
-  check(c.breakdown_rate, 0.0, kMaxBreakdownRate, "--breakdown-rate");
-  check(c.repair_mean_s, kMinRepairS, kMaxRepairS, "--repair-time");
-  check(c.permanent_share, 0.0, 1.0, "--permanent-share");
+  for (const NoiseSetting& n : kNoiseSettings) check(c.*n.member, n.lo, n.hi, n.flag);
   for (const auto& [robot, t] : c.fail_at)
     check(t, 0.0, 1e9, ("failure time of robot '" + robot + "'").c_str());
 }
 
 std::string noise_cli_args(const NoiseConfig& c) {
   if (!c.enabled()) return {};
-  return fmt::format(
-      " --delay-p {} --delay-factor {} --delay-pause {} --speed-noise {} --dwell {} "
-      "--dwell-random {} --breakdown-rate {} --repair-time {} --permanent-share {}",
-      c.delay_p, c.delay_factor, c.delay_pause_s, c.speed_noise, c.dwell_s, c.dwell_random_s,
-      c.breakdown_rate, c.repair_mean_s, c.permanent_share);
+  std::string args;
+  for (const NoiseSetting& n : kNoiseSettings) args += fmt::format(" {} {}", n.flag, c.*n.member);
+  return args;
 }
 
 nlohmann::ordered_json noise_json(const NoiseMetrics& m) {
   nlohmann::ordered_json j;
-  j["delays"] = m.delays;
-  j["delay_time_s"] = m.delay_time_s;
-  j["dwells"] = m.dwells;
-  j["dwell_time_s"] = m.dwell_time_s;
-  j["breakdowns"] = m.breakdowns;
-  j["permanent_failures"] = m.permanent_failures;
-  j["tasks_lost"] = m.tasks_lost;
-  j["repair_time_s"] = m.repair_time_s;
-  j["late_wait_s"] = m.late_wait_s;
+  for_each_noise_field(m, [&](const char* name, auto value) { j[name] = value; });
   return j;
 }
 

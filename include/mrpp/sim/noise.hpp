@@ -49,7 +49,37 @@ struct NoiseConfig {
   std::string label() const;
 };
 
-/// Bounds of every setting (also the CLI's). Throws ConfigError naming the setting.
+/// One numeric setting: its CLI flag, its member, its bounds and its help text.
+struct NoiseSetting {
+  const char* flag;
+  double NoiseConfig::*member;
+  double lo, hi;
+  const char* help;
+};
+
+/// The numeric settings, in the order the CLI lists them: the one home of their flags and bounds
+/// (validate_noise, noise_cli_args and the CLI's options read it).
+inline constexpr NoiseSetting kNoiseSettings[] = {
+    {"--delay-p", &NoiseConfig::delay_p, 0.0, 1.0, "per-traversal delay probability (0 to 1)"},
+    {"--delay-factor", &NoiseConfig::delay_factor, 1.0, 100.0,
+     "a delayed traversal takes a uniform factor from 1 to this times longer (1 to 100)"},
+    {"--delay-pause", &NoiseConfig::delay_pause_s, 0.0, 3600.0,
+     "s: a delay is this fixed pause instead of a factor (0: off; at most 3600)"},
+    {"--speed-noise", &NoiseConfig::speed_noise, 0.0, 1.0,
+     "relative spread of each traversal's speed, never above nominal (0 to 1)"},
+    {"--dwell", &NoiseConfig::dwell_s, 0.0, 3600.0,
+     "s of service at each reached goal (0 to 3600)"},
+    {"--dwell-random", &NoiseConfig::dwell_random_s, 0.0, 3600.0,
+     "s: plus a uniform random service time up to this (0 to 3600)"},
+    {"--breakdown-rate", &NoiseConfig::breakdown_rate, 0.0, 100.0,
+     "breakdowns per robot-hour (0 to 100)"},
+    {"--repair-time", &NoiseConfig::repair_mean_s, 1.0, 86400.0,
+     "mean repair time, s, exponential (1 to 86400)"},
+    {"--permanent-share", &NoiseConfig::permanent_share, 0.0, 1.0,
+     "share of breakdowns that last until the end (0 to 1)"},
+};
+
+/// Bounds of every setting (kNoiseSettings). Throws ConfigError naming the setting.
 void validate_noise(const NoiseConfig& c);
 
 /// The CLI options that give these settings, for `mrpp trial` command lines ("" when off).
@@ -70,6 +100,21 @@ struct NoiseMetrics {
   /// their direct route, or a crossing edge. Waits further down a chain are not counted.
   double late_wait_s = 0.0;
 };
+
+/// Calls fn(name, value) for each NoiseMetrics field, in the order of the trace summary's "noise"
+/// object and of noise.csv's columns: the one list of them.
+template <class Fn>
+void for_each_noise_field(const NoiseMetrics& m, Fn&& fn) {
+  fn("delays", m.delays);
+  fn("delay_time_s", m.delay_time_s);
+  fn("dwells", m.dwells);
+  fn("dwell_time_s", m.dwell_time_s);
+  fn("breakdowns", m.breakdowns);
+  fn("permanent_failures", m.permanent_failures);
+  fn("tasks_lost", m.tasks_lost);
+  fn("repair_time_s", m.repair_time_s);
+  fn("late_wait_s", m.late_wait_s);
+}
 
 /// The trace summary's "noise" object (docs/trace-format.md).
 nlohmann::ordered_json noise_json(const NoiseMetrics& m);
