@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "experiment/aggregate_internal.hpp"
+#include "mrpp/core/enum_names.hpp"
 #include "mrpp/core/error.hpp"
 #include "mrpp/io/files.hpp"
 
@@ -55,15 +56,11 @@ Stat describe(std::span<const double> values) {
 }
 
 std::string_view to_string(RelativeMethod m) {
-  switch (m) {
-    case RelativeMethod::kPaired:
-      return "paired";
-    case RelativeMethod::kRatioOfMeans:
-      return "ratio_of_means";
-    case RelativeMethod::kUnavailable:
-      return "unavailable";
-  }
-  return "unavailable";
+  static constexpr EnumName<RelativeMethod> kNames[] = {
+      {RelativeMethod::kPaired, "paired"},
+      {RelativeMethod::kRatioOfMeans, "ratio_of_means"},
+      {RelativeMethod::kUnavailable, "unavailable"}};
+  return enum_name(kNames, m, "unavailable");
 }
 
 std::optional<double> paper_table2_percent(std::string_view planner, int robots) {

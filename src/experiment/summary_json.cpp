@@ -10,35 +10,39 @@ using namespace detail;  // NOLINT(google-build-using-namespace): this area's ow
 
 // ---- summary.json --------------------------------------------------------------------------
 
+// The totals' counts and lists under their own names (the trials they name are added below).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Totals, trials, maps, planners, fleet_sizes, seeds, durations_s,
+                                   collisions_naive, collisions_other, deadlocks_detected,
+                                   deadlocks_resolved)
+
 json summary_to_json(const Summary& s) {
   const Totals& tot = s.totals;
+  // A trial the totals name: its key fields and its collision and deadlock counts, spelt as in
+  // the trial's own JSON.
   auto trial_ref = [](const TrialResult& t) {
-    return json{{"map", t.map},
-                {"planner", t.planner},
-                {"robots", t.robots},
-                {"seed", t.seed},
-                {"collisions_node", t.collisions_node},
-                {"collisions_edge", t.collisions_edge},
-                {"collisions_crossing", t.collisions_crossing},
-                {"deadlocks_detected", t.deadlocks_detected},
-                {"deadlocks_resolved", t.deadlocks_resolved}};
+    const json all = t;
+    json ref;
+    for (const char* key :
+         {"map", "planner", "robots", "seed", "collisions_node", "collisions_edge",
+          "collisions_crossing", "deadlocks_detected", "deadlocks_resolved"}) {
+      ref[key] = all.at(key);
+    }
+    return ref;
+  };
+  // A row of one planner on one map, with the planner's label, and then `rest`.
+  auto planner_row = [](const std::string& map, const std::string& planner, json rest) {
+    rest["map"] = map;
+    rest["planner"] = planner;
+    rest["label"] = display_name(planner);
+    return rest;
   };
   json j;
   j["format"] = kSummaryJsonFormat;
   j["version"] = kSummaryJsonVersion;
   j["confidence"] = 0.95;
-  json totals{{"trials", tot.trials},
-              {"maps", tot.maps},
-              {"planners", tot.planners},
-              {"fleet_sizes", tot.fleet_sizes},
-              {"seeds", tot.seeds},
-              {"durations_s", tot.durations_s},
-              {"collisions_naive", tot.collisions_naive},
-              {"collisions_other", tot.collisions_other},
-              {"deadlocks_detected", tot.deadlocks_detected},
-              {"deadlocks_resolved", tot.deadlocks_resolved},
-              {"collision_trials", json::array()},
-              {"unresolved_trials", json::array()}};
+  json totals = tot;
+  totals["collision_trials"] = json::array();
+  totals["unresolved_trials"] = json::array();
   for (const auto& t : tot.collision_trials) totals["collision_trials"].push_back(trial_ref(t));
   for (const auto& t : tot.unresolved_trials) totals["unresolved_trials"].push_back(trial_ref(t));
   j["totals"] = std::move(totals);
@@ -54,11 +58,7 @@ json summary_to_json(const Summary& s) {
 
   j["groups"] = json::array();
   for (const auto& g : s.groups) {
-    json gj{{"map", g.map},
-            {"planner", g.planner},
-            {"label", display_name(g.planner)},
-            {"robots", g.robots},
-            {"seeds", g.seeds}};
+    json gj = planner_row(g.map, g.planner, {{"robots", g.robots}, {"seeds", g.seeds}});
     for (const GroupValue& v : g.values) {
       const std::string key(v.field->group_name);
       if (v.field->aggregation == Aggregation::kMeanCi) {
@@ -73,44 +73,34 @@ json summary_to_json(const Summary& s) {
   }
   j["table2"] = json::array();
   for (const auto& r : s.relative) {
-    j["table2"].push_back(json{{"map", r.map},
-                               {"planner", r.planner},
-                               {"label", display_name(r.planner)},
-                               {"robots", r.robots},
-                               {"method", to_string(r.method)},
-                               {"percent", stat_json(r.percent)},
-                               {"unpaired", r.unpaired},
-                               {"paper", r.paper ? json(*r.paper) : json(nullptr)}});
+    j["table2"].push_back(planner_row(r.map, r.planner,
+                                      {{"robots", r.robots},
+                                       {"method", to_string(r.method)},
+                                       {"percent", stat_json(r.percent)},
+                                       {"unpaired", r.unpaired},
+                                       {"paper", r.paper ? json(*r.paper) : json(nullptr)}}));
   }
   j["ranges"] = json::array();
   for (const auto& r : s.ranges) {
-    j["ranges"].push_back(json{{"map", r.map},
-                               {"planner", r.planner},
-                               {"label", display_name(r.planner)},
-                               {"min", r.min},
-                               {"max", r.max},
-                               {"fleet_sizes", r.fleet_sizes}});
+    j["ranges"].push_back(planner_row(
+        r.map, r.planner, {{"min", r.min}, {"max", r.max}, {"fleet_sizes", r.fleet_sizes}}));
   }
   j["poe_by_planner"] = json::array();
   for (const auto& p : s.poe) {
-    j["poe_by_planner"].push_back(json{{"map", p.map},
-                                       {"planner", p.planner},
-                                       {"label", display_name(p.planner)},
-                                       {"trials", p.trials},
-                                       {"poe_avg", stat_json(p.poe_avg)},
-                                       {"poe_task", stat_json(p.poe_task)}});
+    j["poe_by_planner"].push_back(planner_row(p.map, p.planner,
+                                              {{"trials", p.trials},
+                                               {"poe_avg", stat_json(p.poe_avg)},
+                                               {"poe_task", stat_json(p.poe_task)}}));
   }
   j["fleet_size"] = json::array();
   for (const FleetKnee& k : fleet_knees(s.groups)) {
-    j["fleet_size"].push_back(json{{"map", k.map},
-                                   {"planner", k.planner},
-                                   {"label", display_name(k.planner)},
-                                   {"knee_robots", k.knee_robots},
-                                   {"knee_throughput", k.knee_tasks_per_hour},
-                                   {"best_robots", k.best_robots},
-                                   {"best_throughput", k.best_tasks_per_hour},
-                                   {"threshold", kKneeFraction},
-                                   {"threshold_throughput", k.threshold_tasks_per_hour}});
+    j["fleet_size"].push_back(planner_row(k.map, k.planner,
+                                          {{"knee_robots", k.knee_robots},
+                                           {"knee_throughput", k.knee_tasks_per_hour},
+                                           {"best_robots", k.best_robots},
+                                           {"best_throughput", k.best_tasks_per_hour},
+                                           {"threshold", kKneeFraction},
+                                           {"threshold_throughput", k.threshold_tasks_per_hour}}));
   }
   json paper{{"fleet_sizes", kPaperFleetSizes}, {"rows", json::array()}};
   for (const auto& row : kPaperTable2) {

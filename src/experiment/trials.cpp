@@ -396,29 +396,30 @@ std::vector<TrialResult> read_trials_csv(std::istream& in, const std::string& so
   return trials;
 }
 
+namespace {
+
+nlohmann::json field_json(const TrialField& f, const TrialResult& t) {
+  switch (f.type) {
+    case FieldType::kText:
+      return t.*f.text;
+    case FieldType::kCount:
+      return t.*f.count;
+    case FieldType::kSeed:
+      return t.*f.seed;
+    case FieldType::kNumber:
+      return t.*f.number;
+    case FieldType::kRatio:
+    case FieldType::kSignedRatio:
+      return json_poe(t.*f.number);
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 void to_json(nlohmann::json& j, const TrialResult& t) {
   j = nlohmann::json{{"format", kTrialJsonFormat}, {"version", kTrialJsonVersion}};
-  for (const TrialField& f : kTrialFields) {
-    const std::string key(f.name);
-    switch (f.type) {
-      case FieldType::kText:
-        j[key] = t.*f.text;
-        break;
-      case FieldType::kCount:
-        j[key] = t.*f.count;
-        break;
-      case FieldType::kSeed:
-        j[key] = t.*f.seed;
-        break;
-      case FieldType::kNumber:
-        j[key] = t.*f.number;
-        break;
-      case FieldType::kRatio:
-      case FieldType::kSignedRatio:
-        j[key] = json_poe(t.*f.number);
-        break;
-    }
-  }
+  for (const TrialField& f : kTrialFields) j[std::string(f.name)] = field_json(f, t);
 }
 
 void from_json(const nlohmann::json& j, TrialResult& t) {

@@ -455,41 +455,49 @@ class FastParser {
     auto skip = [&] {
       while (i < s.size() && s[i] == ' ') ++i;
     };
+    // Past s[i] and the spaces after it.
+    auto step = [&] {
+      ++i;
+      skip();
+    };
+    // After an item: a ',' before the next one, or the collection's closing bracket.
+    auto after_item = [&](char closing) {
+      skip();
+      if (i < s.size() && s[i] == ',') {
+        step();
+      } else if (i >= s.size() || s[i] != closing) {
+        throw Unsupported{};
+      }
+    };
+    auto close = [&] {
+      if (i >= s.size()) throw Unsupported{};
+      ++i;
+    };
     if (i >= s.size()) throw Unsupported{};
     char c = s[i];
     if (c == '[') {
       YamlNode* n = doc_.make(Kind::kSequence, line);
       const std::size_t first = item_stack_.size();
-      ++i;
-      skip();
+      step();
       while (i < s.size() && s[i] != ']') {
         const YamlNode* item = parse_flow(s, i, line);
         item_stack_.push_back(item);
-        skip();
-        if (i < s.size() && s[i] == ',') {
-          ++i;
-          skip();
-        } else if (i >= s.size() || s[i] != ']') {
-          throw Unsupported{};
-        }
+        after_item(']');
       }
-      if (i >= s.size()) throw Unsupported{};
-      ++i;
+      close();
       end_items(n, first);
       return n;
     }
     if (c == '{') {
       YamlNode* n = doc_.make(Kind::kMap, line);
       const std::size_t first = entry_stack_.size();
-      ++i;
-      skip();
+      step();
       while (i < s.size() && s[i] != '}') {
         const YamlNode* key = parse_flow_scalar(s, i, line, true);
         if (!key->is_scalar() && !key->is_null()) throw Unsupported{};
         skip();
         if (i >= s.size() || s[i] != ':') throw Unsupported{};
-        ++i;
-        skip();
+        step();
         const YamlNode* value = nullptr;
         if (i < s.size() && (s[i] == ',' || s[i] == '}')) {
           value = doc_.make(Kind::kNull, line);
@@ -497,16 +505,9 @@ class FastParser {
           value = parse_flow(s, i, line);
         }
         entry_stack_.emplace_back(key->scalar, value);
-        skip();
-        if (i < s.size() && s[i] == ',') {
-          ++i;
-          skip();
-        } else if (i >= s.size() || s[i] != '}') {
-          throw Unsupported{};
-        }
+        after_item('}');
       }
-      if (i >= s.size()) throw Unsupported{};
-      ++i;
+      close();
       end_entries(n, first);
       return n;
     }

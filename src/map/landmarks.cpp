@@ -5,6 +5,7 @@
 #include <queue>
 #include <utility>
 
+#include "map/dijkstra.hpp"
 #include "mrpp/map/map.hpp"
 
 namespace mrpp::map {
@@ -13,25 +14,8 @@ namespace {
 
 // Exact distances from `source` over every edge, forwards (out-edges) or backwards (in-edges).
 void dijkstra(const Map& m, NodeId source, bool forwards, std::vector<double>& dist) {
-  dist.assign(m.node_count(), std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, NodeId>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  dist[source] = 0.0;
-  queue.emplace(0.0, source);
-  while (!queue.empty()) {
-    const auto [d, u] = queue.top();
-    queue.pop();
-    if (d > dist[u]) continue;
-    for (EdgeId e : forwards ? m.out_edges(u) : m.in_edges(u)) {
-      const Edge& ed = m.edge(e);
-      const NodeId v = forwards ? ed.to : ed.from;
-      const double nd = d + ed.length;
-      if (nd < dist[v]) {
-        dist[v] = nd;
-        queue.emplace(nd, v);
-      }
-    }
-  }
+  detail::dijkstra(
+      m, source, forwards, [&](EdgeId e) { return m.edge(e).length; }, dist);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "mrpp/core/enum_names.hpp"
 #include "mrpp/core/error.hpp"
 
 namespace mrpp::map {
@@ -66,22 +67,17 @@ std::string headland_node(std::size_t t, std::size_t r, std::size_t side, std::s
                    : fmt::format("t{}-h{}-{}-l{}", t, side, r, lane);
 }
 
+constexpr EnumName<RowEnds> kRowEndsNames[] = {{RowEnds::kOpen, "open"},
+                                               {RowEnds::kDeadEnd, "dead-end"}};
+
 }  // namespace
 
 std::string_view to_string(RowEnds ends) {
-  switch (ends) {
-    case RowEnds::kOpen:
-      return "open";
-    case RowEnds::kDeadEnd:
-      return "dead-end";
-  }
-  return "open";
+  return enum_name(kRowEndsNames, ends, "open");
 }
 
 std::optional<RowEnds> parse_row_ends(std::string_view text) {
-  if (text == "open") return RowEnds::kOpen;
-  if (text == "dead-end") return RowEnds::kDeadEnd;
-  return std::nullopt;
+  return enum_from_name(kRowEndsNames, text);
 }
 
 Map generate_polytunnel(const PolytunnelParams& p) {

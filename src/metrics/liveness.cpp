@@ -7,6 +7,7 @@
 #include <queue>
 #include <utility>
 
+#include "map/dijkstra.hpp"
 #include "mrpp/map/map.hpp"
 #include "mrpp/routing/permissions.hpp"
 #include "mrpp/routing/route_search.hpp"
@@ -16,26 +17,17 @@ namespace mrpp::metrics {
 std::vector<double> costs_to_goal(const map::Map& m, NodeId goal,
                                   const routing::EdgePermissions* allowed, bool by_time,
                                   double speed) {
-  // Dijkstra backwards from the goal along in-edges.
-  std::vector<double> d(m.node_count(), std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, NodeId>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
-  d[goal] = 0.0;
-  pq.emplace(0.0, goal);
-  while (!pq.empty()) {
-    const auto [dv, v] = pq.top();
-    pq.pop();
-    if (dv > d[v]) continue;
-    for (EdgeId e : m.in_edges(v)) {
-      if (allowed && !allowed->allows(e)) continue;
-      const map::Edge& edge = m.edge(e);
-      const double nd = dv + (by_time ? routing::traversal_time(edge, speed) : edge.length);
-      if (nd < d[edge.from]) {
-        d[edge.from] = nd;
-        pq.emplace(nd, edge.from);
-      }
-    }
-  }
+  // Backwards from the goal along in-edges; an edge the robot may not take is never taken.
+  std::vector<double> d;
+  const double kNever = std::numeric_limits<double>::infinity();
+  map::detail::dijkstra(
+      m, goal, false,
+      [&](EdgeId e) {
+        if (allowed && !allowed->allows(e)) return kNever;
+        const map::Edge& edge = m.edge(e);
+        return by_time ? routing::traversal_time(edge, speed) : edge.length;
+      },
+      d);
   return d;
 }
 
