@@ -44,13 +44,8 @@ void add_grid_options(CLI::App* cmd, GridOptions& g) {
   cmd->add_option("--robots", g.robots, "fleet sizes from 1 to 10000, e.g. 5-10 or 5,10")
       ->capture_default_str();
   cmd->add_option("--seeds", g.seeds, "seeds from 0 to 2^63-1, e.g. 1-10")->capture_default_str();
-  cmd->add_option("--duration", g.duration,
-                  "simulated seconds per trial (above 0, at most 1000000)")
-      ->capture_default_str()
-      ->check(number_in(0.0, kMaxDuration, true));
-  cmd->add_option("--speed", g.speed, "robot speed, m/s")
-      ->capture_default_str()
-      ->check(positive_number());
+  add_duration_option(cmd, g.duration, "simulated seconds per trial (above 0, at most 1000000)");
+  add_speed_option(cmd, g.speed);
   add_noise_options(cmd, g.noise, &g.delay_ps);
 }
 

@@ -20,9 +20,7 @@ void add_route_command(CLI::App& app) {
   cmd->add_option("--map", opt->map_file, "map file (default: the embedded default map)");
   cmd->add_option("FROM", opt->from, "start node name")->required();
   cmd->add_option("TO", opt->to, "goal node name")->required();
-  cmd->add_option("--speed", opt->speed, "robot speed, m/s")
-      ->capture_default_str()
-      ->check(positive_number());
+  add_speed_option(cmd, opt->speed);
   cmd->add_option("--by", opt->by, "cost to minimise")
       ->capture_default_str()
       ->check(CLI::IsMember({"distance", "time"}));

@@ -94,15 +94,11 @@ void add_simulate_command(CLI::App& app) {
       ->check(whole_number(1, kMaxRobots));
   cmd->add_option("--fleet", opt->fleet_file,
                   "fleet file (YAML/JSON list of robots: name, speed, width, type, start)");
-  cmd->add_option("--speed", opt->speed, "robot speed for --robots, m/s")
-      ->capture_default_str()
-      ->check(positive_number());
+  add_speed_option(cmd, opt->speed, "robot speed for --robots, m/s");
   cmd->add_option("--width", opt->width, "robot footprint width for --robots, m")
       ->capture_default_str()
       ->check(non_negative_number());
-  cmd->add_option("--duration", opt->duration, "simulated seconds (above 0, at most 1000000)")
-      ->capture_default_str()
-      ->check(number_in(0.0, kMaxDuration, true));
+  add_duration_option(cmd, opt->duration);
   cmd->add_option("--seed", opt->seed, "random seed (starts and tasks), 0 to 2^64-1")
       ->capture_default_str()
       ->check(seed_number());

@@ -33,12 +33,8 @@ void add_trial_command(CLI::App& app) {
       ->required()
       ->check(whole_number(1, kMaxRobots));
   cmd->add_option("--seed", opt->seed, "seed (0 to 2^64-1)")->required()->check(seed_number());
-  cmd->add_option("--duration", opt->duration, "simulated seconds (above 0, at most 1000000)")
-      ->capture_default_str()
-      ->check(number_in(0.0, kMaxDuration, true));
-  cmd->add_option("--speed", opt->speed, "robot speed, m/s")
-      ->capture_default_str()
-      ->check(positive_number());
+  add_duration_option(cmd, opt->duration);
+  add_speed_option(cmd, opt->speed);
   cmd->add_option("--out", opt->out, "trial JSON file to write")->required();
   add_noise_options(cmd, opt->noise);
   cmd->callback([opt] {

@@ -105,4 +105,21 @@ inline const CLI::Validator& seed_number() {
   return v;
 }
 
+// ---- options several commands share, with one range each ----------------------------------
+
+/// --duration: simulated seconds, above 0 and at most kMaxDuration.
+inline CLI::Option* add_duration_option(
+    CLI::App* cmd, double& duration,
+    const std::string& help = "simulated seconds (above 0, at most 1000000)") {
+  return cmd->add_option("--duration", duration, help)
+      ->capture_default_str()
+      ->check(number_in(0.0, kMaxDuration, true));
+}
+
+/// --speed: a robot speed, m/s, above 0.
+inline CLI::Option* add_speed_option(CLI::App* cmd, double& speed,
+                                     const std::string& help = "robot speed, m/s") {
+  return cmd->add_option("--speed", speed, help)->capture_default_str()->check(positive_number());
+}
+
 }  // namespace mrpp::cli
