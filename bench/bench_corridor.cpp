@@ -18,37 +18,19 @@
 #include <string>
 
 #include "mid_run_state.hpp"
-#include "mrpp/io/map_file.hpp"
-#include "mrpp/planners/registry.hpp"
 #include "mrpp/planning/planner.hpp"
-#include "mrpp/sim/fleet.hpp"
-#include "mrpp/sim/simulator.hpp"
+#include "planner_runs.hpp"
 
 namespace {
 
-std::shared_ptr<const mrpp::map::Map> clockhouse_map() {
-  static const auto m = std::make_shared<const mrpp::map::Map>(mrpp::io::read_map(
-      std::filesystem::path(MRPP_DATA_DIR) / "maps" / "clockhouse_transportation_rowtagged.tmap2"));
-  return m;
-}
-const mrpp::map::Map& clockhouse() {
-  return *clockhouse_map();
-}
-
-enum class Cache { kWarm, kCold, kFresh };
+using mrpp::bench::Cache;
+using mrpp::bench::clockhouse;
 
 void run(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots, unsigned seed,
          Cache cache) {
   const mrpp::bench::MidRunState s(m, robots, seed);
-  const auto ctx = s.ctx();
-  auto planner = mrpp::planners::make_planner("corridor");
-  mrpp::planning::Plan last = planner->plan(ctx);
-  for (auto _ : state) {
-    if (cache == Cache::kCold) planner->reset();
-    if (cache == Cache::kFresh) planner = mrpp::planners::make_planner("corridor");
-    last = planner->plan(ctx);
-    benchmark::DoNotOptimize(last);
-  }
+  const mrpp::planning::Plan last =
+      mrpp::bench::plan_each_iteration(state, "corridor", s.ctx(), cache);
   double moving = 0;
   for (const auto& p : last.paths) moving += p.size() >= 2 ? 1 : 0;
   state.counters["robots_given_a_path"] = moving;
@@ -56,13 +38,13 @@ void run(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots, u
 }
 
 void BM_corridor_clockhouse_10_robots_warm(benchmark::State& state) {
-  run(state, clockhouse(), 10, 1, Cache::kWarm);
+  run(state, *clockhouse(), 10, 1, Cache::kWarm);
 }
 void BM_corridor_clockhouse_10_robots_cold(benchmark::State& state) {
-  run(state, clockhouse(), 10, 1, Cache::kCold);
+  run(state, *clockhouse(), 10, 1, Cache::kCold);
 }
 void BM_corridor_clockhouse_10_robots_fresh(benchmark::State& state) {
-  run(state, clockhouse(), 10, 1, Cache::kFresh);
+  run(state, *clockhouse(), 10, 1, Cache::kFresh);
 }
 void BM_corridor_farm_10k_200_robots_warm(benchmark::State& state) {
   run(state, *mrpp::bench::farm_10k(), 200, 2, Cache::kWarm);
@@ -74,30 +56,13 @@ void BM_corridor_farm_10k_200_robots_fresh(benchmark::State& state) {
   run(state, *mrpp::bench::farm_10k(), 200, 2, Cache::kFresh);
 }
 
-void in_run(benchmark::State& state, std::shared_ptr<const mrpp::map::Map> map, std::size_t n,
-            double duration) {
-  mrpp::sim::SimulationConfig cfg;
-  cfg.map = std::move(map);
-  cfg.fleet = mrpp::sim::uniform_fleet(n, 0.8);
-  cfg.planner = "corridor";
-  cfg.duration = duration;
-  cfg.seed = 1;
-  mrpp::sim::SimulationResult last;
-  for (auto _ : state) {
-    last = mrpp::sim::run_simulation(cfg);
-    benchmark::DoNotOptimize(last);
-  }
-  state.counters["plan_calls"] = last.metrics.plan_calls;
-  state.counters["plan_us_p50"] = last.metrics.plan_us_p50;
-  state.counters["plan_us_p95"] = last.metrics.plan_us_p95;
-  state.counters["collisions"] = last.metrics.collisions();
-}
-
 void BM_corridor_clockhouse_10_robots_in_run(benchmark::State& state) {
-  in_run(state, clockhouse_map(), 10, 3600.0);
+  mrpp::bench::simulate_each_iteration(
+      state, mrpp::bench::run_config(clockhouse(), 10, "corridor", 3600.0));
 }
 void BM_corridor_farm_10k_200_robots_in_run(benchmark::State& state) {
-  in_run(state, mrpp::bench::farm_10k(), 200, 180.0);
+  mrpp::bench::simulate_each_iteration(
+      state, mrpp::bench::run_config(mrpp::bench::farm_10k(), 200, "corridor", 180.0));
 }
 
 BENCHMARK(BM_corridor_clockhouse_10_robots_warm)->Unit(benchmark::kMicrosecond);

@@ -34,6 +34,7 @@
 #include "mrpp/routing/route_search.hpp"
 #include "mrpp/sim/fleet.hpp"
 #include "mrpp/sim/simulator.hpp"
+#include "planner_runs.hpp"
 
 namespace {
 
@@ -83,10 +84,6 @@ struct State : mrpp::bench::MidRunState {
   }
 };
 
-std::unique_ptr<mrpp::planning::Planner> make_fp() {
-  return mrpp::planners::make_planner("fragment-space-time");
-}
-
 void report(benchmark::State& state, const mrpp::map::Map& m, const State& s,
             const mrpp::planning::Plan& plan) {
   std::size_t driving = 0, driven_nodes = 0;
@@ -108,20 +105,13 @@ void report(benchmark::State& state, const mrpp::map::Map& m, const State& s,
   state.counters["expanded_empty"] = load.expanded_empty;
 }
 
-enum class Cache { kWarm, kCold, kFresh };
+using mrpp::bench::Cache;
 
 void run(benchmark::State& state, const mrpp::map::Map& m, std::size_t robots, unsigned seed,
          Cache cache) {
   const State s(m, robots, seed);
-  const auto ctx = s.ctx();
-  auto planner = make_fp();
-  mrpp::planning::Plan last = planner->plan(ctx);  // warms the cache for kWarm
-  for (auto _ : state) {
-    if (cache == Cache::kCold) planner->reset();
-    if (cache == Cache::kFresh) planner = make_fp();
-    last = planner->plan(ctx);
-    benchmark::DoNotOptimize(last);
-  }
+  const mrpp::planning::Plan last =
+      mrpp::bench::plan_each_iteration(state, "fragment-space-time", s.ctx(), cache);
   report(state, m, s, last);
 }
 
@@ -149,21 +139,8 @@ void BM_fp_farm_10k_200_robots_fresh(benchmark::State& state) {
 // microseconds, as the simulator measures them). This is what a user's run sees: between two
 // instances a robot or two have moved, so most filtered routes are reused.
 void BM_fp_farm_10k_200_robots_in_run(benchmark::State& state) {
-  mrpp::sim::SimulationConfig cfg;
-  cfg.map = mrpp::bench::farm_10k();
-  cfg.fleet = mrpp::sim::uniform_fleet(200, 0.8);
-  cfg.planner = "fragment-space-time";
-  cfg.duration = 180.0;
-  cfg.seed = 1;
-  mrpp::sim::SimulationResult last;
-  for (auto _ : state) {
-    last = mrpp::sim::run_simulation(cfg);
-    benchmark::DoNotOptimize(last);
-  }
-  state.counters["plan_calls"] = last.metrics.plan_calls;
-  state.counters["plan_us_p50"] = last.metrics.plan_us_p50;
-  state.counters["plan_us_p95"] = last.metrics.plan_us_p95;
-  state.counters["collisions"] = last.metrics.collisions();
+  mrpp::bench::simulate_each_iteration(
+      state, mrpp::bench::run_config(mrpp::bench::farm_10k(), 200, "fragment-space-time", 180.0));
 }
 
 BENCHMARK(BM_fp_default_map_10_robots_warm)->Unit(benchmark::kMicrosecond);

@@ -37,39 +37,26 @@
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/sim/fleet.hpp"
 #include "mrpp/sim/simulator.hpp"
+#include "planner_runs.hpp"
 
 namespace {
 
-std::shared_ptr<const mrpp::map::Map> clock_house() {
-  static const auto m = std::make_shared<const mrpp::map::Map>(mrpp::io::read_tmap2(
-      std::filesystem::path(MRPP_DATA_DIR) / "maps" / "clockhouse_transportation_rowtagged.tmap2"));
-  return m;
-}
+using mrpp::bench::clockhouse;
 
 void cold(benchmark::State& state, const std::shared_ptr<const mrpp::map::Map>& map,
           std::size_t robots) {
   const mrpp::map::Map& m = *map;
   const mrpp::bench::MidRunState s(m, robots, 2);
-  const auto ctx = s.ctx();
-  auto planner = mrpp::planners::make_planner("fragment-space-time");
-  mrpp::planning::Plan last;
-  for (auto _ : state) {
-    planner->reset();
-    last = planner->plan(ctx);
-    benchmark::DoNotOptimize(last);
-  }
+  mrpp::bench::plan_each_iteration(state, "fragment-space-time", s.ctx(),
+                                   mrpp::bench::Cache::kCold);
   state.counters["nodes"] = static_cast<double>(m.node_count());
   state.counters["robots"] = static_cast<double>(robots);
 }
 
 void in_run(benchmark::State& state, std::shared_ptr<const mrpp::map::Map> map, int robots,
             double sim_s) {
-  mrpp::sim::SimulationConfig cfg;
-  cfg.map = std::move(map);
-  cfg.fleet = mrpp::sim::uniform_fleet(robots, 0.8);
-  cfg.planner = "fragment-space-time";
-  cfg.duration = sim_s;
-  cfg.seed = 1;
+  const mrpp::sim::SimulationConfig cfg =
+      mrpp::bench::run_config(std::move(map), robots, "fragment-space-time", sim_s);
   mrpp::sim::SimulationResult last;
   double cpu_s = 0.0;
   std::vector<double> cpu_us;
@@ -97,7 +84,7 @@ void BM_scale_default_10_cold(benchmark::State& s) {
   cold(s, mrpp::map::default_map(), 10);
 }
 void BM_scale_clockhouse_10_cold(benchmark::State& s) {
-  cold(s, clock_house(), 10);
+  cold(s, clockhouse(), 10);
 }
 void BM_scale_10k_200_cold(benchmark::State& s) {
   cold(s, mrpp::bench::farm_10k(), 200);
@@ -110,7 +97,7 @@ void BM_scale_default_10_in_run(benchmark::State& s) {
   in_run(s, mrpp::map::default_map(), 10, 3600.0);
 }
 void BM_scale_clockhouse_10_in_run(benchmark::State& s) {
-  in_run(s, clock_house(), 10, 3600.0);
+  in_run(s, clockhouse(), 10, 3600.0);
 }
 void BM_scale_10k_200_in_run(benchmark::State& s) {
   in_run(s, mrpp::bench::farm_10k(), 200, 180.0);

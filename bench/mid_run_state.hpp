@@ -68,37 +68,27 @@ struct MidRunState {
   mrpp::planning::PlanningContext ctx() const { return {map, 0.0, robots}; }
 };
 
-/// The benchmarks' large farm: 10 tunnels x 20 rows x 46 nodes (460 m rows) with two-lane
-/// headlands, 10,006 nodes. Built once.
+/// The benchmarks' generated farms: `tunnels` tunnels x 20 rows x 46 nodes (460 m rows) with
+/// two-lane headlands.
+inline mrpp::map::Map bench_farm(const char* name, std::size_t tunnels) {
+  mrpp::map::PolytunnelParams p;
+  p.name = name;
+  p.tunnels = tunnels;
+  p.rows_per_tunnel = 20;
+  p.nodes_per_row = 46;
+  p.row_length = 460.0;
+  return mrpp::map::generate_polytunnel(p);
+}
+
+/// The benchmarks' large farm: 10 tunnels, 10,006 nodes. Built once.
 inline std::shared_ptr<const mrpp::map::Map> farm_10k() {
-  static const auto m = std::make_shared<const mrpp::map::Map>([] {
-    mrpp::map::PolytunnelParams p;
-    p.name = "farm_10k";
-    p.tunnels = 10;
-    p.rows_per_tunnel = 20;
-    p.nodes_per_row = 46;
-    p.row_length = 460.0;
-    return mrpp::map::generate_polytunnel(p);
-  }());
+  static const auto m = std::make_shared<const mrpp::map::Map>(bench_farm("farm_10k", 10));
   return m;
 }
 
-}  // namespace mrpp::bench
-
-namespace mrpp::bench {
-
-/// The scale ladder's largest farm: 50 tunnels x 20 rows x 46 nodes (460 m rows), two-lane
-/// headlands, 50,006 nodes. Built once.
+/// The scale ladder's largest farm: 50 tunnels, 50,006 nodes. Built once.
 inline std::shared_ptr<const mrpp::map::Map> farm_50k() {
-  static const auto m = std::make_shared<const mrpp::map::Map>([] {
-    mrpp::map::PolytunnelParams p;
-    p.name = "farm_50k";
-    p.tunnels = 50;
-    p.rows_per_tunnel = 20;
-    p.nodes_per_row = 46;
-    p.row_length = 460.0;
-    return mrpp::map::generate_polytunnel(p);
-  }());
+  static const auto m = std::make_shared<const mrpp::map::Map>(bench_farm("farm_50k", 50));
   return m;
 }
 
