@@ -32,6 +32,7 @@
 #include "support/ascii_map.hpp"
 #include "support/example_planner.hpp"
 #include "support/trace_validator.hpp"
+#include "support/traced_run.hpp"
 
 namespace {
 
@@ -173,10 +174,7 @@ bool allows_collisions(const std::string& planner) {
   return planner == "naive" || mrpp::planners::make_planner(planner)->allows_collisions();
 }
 
-struct SimRun {
-  std::string trace;
-  mrpp::sim::SimulationResult result;
-};
+using SimRun = mrpp::test::TracedRun;
 
 SimRun simulate(const std::string& planner, std::shared_ptr<const Map> map,
                 std::vector<mrpp::sim::RobotSpec> fleet, double duration, std::uint64_t seed) {
@@ -186,12 +184,7 @@ SimRun simulate(const std::string& planner, std::shared_ptr<const Map> map,
   c.planner = planner;
   c.duration = duration;
   c.seed = seed;
-  std::ostringstream out;
-  c.trace = &out;
-  SimRun r;
-  r.result = mrpp::sim::run_simulation(c);
-  r.trace = out.str();
-  return r;
+  return mrpp::test::run_traced(c);
 }
 
 /// The first line where two traces differ, for failure messages (traces are long).

@@ -23,6 +23,7 @@
 #include "mrpp/sim/simulator.hpp"
 #include "support/ascii_map.hpp"
 #include "support/trace_validator.hpp"
+#include "support/traced_run.hpp"
 
 namespace {
 
@@ -57,10 +58,7 @@ std::shared_ptr<const Map> dead_end() {
   return m;
 }
 
-struct NoisyRun {
-  std::string trace;
-  mrpp::sim::SimulationResult result;
-};
+using NoisyRun = mrpp::test::TracedRun;
 
 NoisyRun simulate(const std::string& planner, std::shared_ptr<const Map> map, int robots,
                   double duration, std::uint64_t seed, const NoiseConfig& noise,
@@ -72,12 +70,7 @@ NoisyRun simulate(const std::string& planner, std::shared_ptr<const Map> map, in
   c.duration = duration;
   c.seed = seed;
   c.noise = noise;
-  std::ostringstream out;
-  c.trace = &out;
-  NoisyRun r;
-  r.result = mrpp::sim::run_simulation(c);
-  r.trace = out.str();
-  return r;
+  return mrpp::test::run_traced(c);
 }
 
 std::vector<std::string> planners_but_naive() {

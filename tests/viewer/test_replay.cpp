@@ -10,6 +10,7 @@
 
 #include "mrpp/core/error.hpp"
 #include "mrpp/viewer/replay.hpp"
+#include "viewer/replay_test_util.hpp"
 
 namespace {
 
@@ -54,14 +55,7 @@ std::string tiny_trace() {
 }
 
 /// The message of the mrpp::Error that rendering `trace` throws ("" if none).
-std::string error_of(const std::string& trace) {
-  try {
-    render_replay_html(trace, "run.jsonl");
-  } catch (const mrpp::Error& e) {
-    return e.what();
-  }
-  return "";
-}
+const auto error_of = mrpp::test::replay_error;
 
 /// The text between the trace <script> tags of a rendered page.
 std::string embedded_data(const std::string& page) {

@@ -9,6 +9,7 @@
 #include "mrpp/map/default_map.hpp"
 #include "mrpp/sim/simulator.hpp"
 #include "mrpp/viewer/replay.hpp"
+#include "viewer/replay_test_util.hpp"
 
 namespace {
 
@@ -21,14 +22,8 @@ const std::string kHeader =
     R"({"from":"b","to":"a","length":2,"max_speed":1}]},)"
     R"("robots":[{"name":"r0","speed":1,"start":"a"}]})";
 
-std::string error_of(const std::string& trace) {
-  try {
-    render_replay_html(trace, "run.jsonl");
-  } catch (const mrpp::Error& e) {
-    return e.what();
-  }
-  return "";
-}
+/// The message of the mrpp::Error that rendering `trace` throws ("" if none).
+const auto error_of = mrpp::test::replay_error;
 
 TEST(ReplayNoise, ASimulatedNoisyRunRendersWithItsNoiseEvents) {
   mrpp::sim::SimulationConfig c;
