@@ -46,51 +46,30 @@ class ExposedPlanner : public BasePlanner {
   void plan_core(const PlanningContext&, mrpp::planning::Plan&) override {}
 };
 
-/// A fleet of robot views over one map, with the storage they point into.
-class Fleet {
+/// A fleet of robot views over (a copy of) one map: a scene (tests/support/scene.hpp) with the
+/// calls these tests make.
+class Fleet : public mrpp::test::Scene {
  public:
-  explicit Fleet(const mrpp::map::Map& m) : map_(m), all_(mrpp::routing::EdgePermissions::all(m)) {}
+  explicit Fleet(const mrpp::map::Map& m) : mrpp::test::Scene(mrpp::map::Map(m)) {}
 
   /// Adds a robot at rest at `at` with goal `goal` ("" for none); returns its view to adjust
   /// (valid until the next add).
   RobotView& add(const std::string& name, const std::string& at, const std::string& goal,
                  double speed = 1.0) {
-    names_.push_back(name);
-    profiles_.emplace_back();
-    profiles_.back().speed = speed;
-    RobotView v;
-    v.id = static_cast<RobotId>(views_.size());
-    v.name = &names_.back();
-    v.profile = &profiles_.back();
-    v.permissions = &all_;
-    v.at = node(at);
-    v.goal = goal.empty() ? kNoNode : node(goal);
-    views_.push_back(v);
-    return views_.back();
+    return robot(Scene::add({.name = name, .at = at, .goal = goal, .speed = speed}));
   }
-  NodeId node(const std::string& n) const { return map_.node_id(n); }
-  RobotView& view(RobotId id) { return views_[id]; }
+  NodeId node(const std::string& n) const { return id(n); }
+  RobotView& view(RobotId r) { return robot(r); }
   PlanningContext context(double t = 100.0) {
-    for (RobotView& v : views_) v.idle_since = t;
-    return PlanningContext{&map_, t, views_};
+    for (RobotId r = 0; r < robots().size(); ++r) robot(r).idle_since = t;
+    return ctx(t);
   }
-  std::vector<std::string> names(const std::vector<RobotId>& ids) const {
-    std::vector<std::string> out;
-    for (RobotId id : ids) out.push_back(names_[id]);
+  Names names(const std::vector<RobotId>& ids) const {
+    Names out;
+    for (RobotId r : ids) out.push_back(robot_name(r));
     return out;
   }
-  std::vector<std::string> path(const std::vector<NodeId>& p) const {
-    std::vector<std::string> out;
-    for (NodeId n : p) out.push_back(map_.node(n).name);
-    return out;
-  }
-
- private:
-  const mrpp::map::Map& map_;
-  mrpp::routing::EdgePermissions all_;
-  std::deque<std::string> names_;  // deques: views keep pointers into them
-  std::deque<mrpp::routing::RobotProfile> profiles_;
-  std::vector<RobotView> views_;
+  Names path(const std::vector<NodeId>& p) const { return Scene::names(p); }
 };
 
 // ---- GetGroups ----------------------------------------------------------------------------------
