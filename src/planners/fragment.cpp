@@ -166,9 +166,15 @@ const std::vector<std::vector<std::vector<NodeId>>>& FragmentPlanner::last_fragm
 
 namespace {
 
+// FP's deferral defaults: the registry's (the row-mouth hold is off: measured over the farm
+// family it does not pay on its own, docs/planners.md).
+planning::DeferralParams fragment_deferral_defaults() {
+  return planning::registry_deferral_defaults();
+}
+
 struct FragmentSettings {
   FragmentOptions fragment;
-  planning::DeferralParams deferral = planning::registry_deferral_defaults();
+  planning::DeferralParams deferral = fragment_deferral_defaults();
 };
 
 template <FragmentMetric M>

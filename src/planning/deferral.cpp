@@ -40,6 +40,14 @@ const ParamDeclarations<DeferralParams>& deferral_declarations() {
         "defer_waited_first", [](P& p) -> bool& { return p.waited_first; },
         "send aside a robot nobody waits for only when no robot waited for can go, and never "
         "deeper into its own dead-end row");
+    t.declare_bool(
+        "hold_row_mouth", [](P& p) -> bool& { return p.hold_row_mouth; },
+        "a robot may not enter a dead-end row while a robot inside must come out past it: it "
+        "waits short of that robot's way, or is sent aside off it");
+    t.declare_bool(
+        "hold_single_track", [](P& p) -> bool& { return p.hold_single_track; },
+        "the row-mouth hold on every single-track stretch (through rows, headland stretches), "
+        "not only dead-end rows");
     t.declare_double(
         "priority_age_s", [](P& p) -> double& { return p.priority_age_s; },
         "s: the robot with the oldest task, once older than this, is planned first with its way "
@@ -63,13 +71,20 @@ void DeferralResolver::index_dead_ends(const map::Map& m) {
   indexed_for_ = &m;
   dead_end_of_.assign(m.node_count(), -1);
   dead_end_depth_.assign(m.node_count(), 0);
+  corridor_of_.assign(m.node_count(), -1);
+  corridor_dead_.assign(m.corridors().size(), 0);
+  zone_owner_.assign(m.node_count(), kNoRobot);
+  zone_nodes_.clear();
   int rows = 0;
-  for (const map::Corridor& c : m.corridors()) {
+  for (std::size_t ci = 0; ci < m.corridors().size(); ++ci) {
+    const map::Corridor& c = m.corridors()[ci];
+    for (NodeId v : c.nodes) corridor_of_[v] = static_cast<int>(ci);
     // A corridor bounded by its own node at one end (and a branching node at the other) is a
     // dead-end row; the branching end is its mouth.
     const bool dead_a = c.end_a == c.nodes.front() && m.undirected_degree(c.end_a) <= 1;
     const bool dead_b = c.end_b == c.nodes.back() && m.undirected_degree(c.end_b) <= 1;
     if (dead_a == dead_b) continue;  // a through corridor, a loop, or the whole map one chain
+    corridor_dead_[ci] = 1;
     const int row = rows++;
     for (std::size_t k = 0; k < c.nodes.size(); ++k) {
       const std::size_t from_mouth = dead_b ? k : c.nodes.size() - 1 - k;
@@ -304,6 +319,27 @@ void DeferralResolver::resolve(const std::vector<RobotId>& group, DeadlockKind k
   out.deferrals.emplace_back(best.robot, best.side.node);
 }
 
+bool DeferralResolver::send_aside(RobotId b, const std::vector<RobotId>& beneficiaries,
+                                  DeferralResult& out) {
+  const RobotView& bv = ctx_->robots[b];
+  for (const Deferral& d : deferred_) {
+    if (d.active) avoid_.insert(d.side);
+  }
+  for (NodeId x : out.reserved) avoid_.insert(x);
+  const SideNode side = find_side_node(bv, true);
+  if (side.node == kNoNode) return false;
+  Deferral& d = deferred_[b];
+  d.active = true;
+  d.side = side.node;
+  d.since = ctx_->time;
+  d.arrived_at = -1.0;
+  d.beneficiaries = beneficiaries;
+  if (params_.memory_s > 0.0) history_[b].push_back({bv.at, side.node, ctx_->time});
+  out.deferrals.emplace_back(b, side.node);
+  handled_[b] = 1;
+  return true;
+}
+
 void DeferralResolver::resolve_cycles(DeferralResult& out) {
   // Wait-for cycles among idle robots (DFS with colours).
   const std::size_t n = ctx_->robots.size();
@@ -371,6 +407,8 @@ void DeferralResolver::resolve_stalls_and_choose_priority(DeferralResult& out) {
   std::vector<Candidate> candidates;
   for (RobotId id : by_idle) {
     if (handled_[id] || idle_for(ctx.robots[id]) < params_.stall_timeout_s) continue;
+    // A robot held at a row mouth waits by design, for a robot that is coming out.
+    if (id < held_by_.size() && held_by_[id] != kNoRobot) continue;
     const bool long_wait = idle_for(ctx.robots[id]) >= 2.0 * params_.stall_timeout_s;
     // The group: the stalled robot and, through the wait-for graph, every robot standing still
     // that it waits for (only those: one that is making progress will clear the way). Any of
@@ -486,6 +524,7 @@ DeferralResult DeferralResolver::update(const PlanningContext& ctx,
   build_wait_for();
   resolve_cycles(out);
   resolve_stalls_and_choose_priority(out);
+  if (params_.hold_row_mouth || params_.hold_single_track) hold_at_mouths(out);
   route_first(search, out);
   ctx_ = nullptr;
   holder_ = nullptr;

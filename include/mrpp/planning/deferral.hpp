@@ -66,6 +66,13 @@ struct DeferralParams {
   /// A robot nobody waits for is sent aside only when no robot waited for can go, and never
   /// deeper into its own dead-end row: moving it frees nobody.
   bool waited_first = false;
+  /// Hold newcomers at a dead-end row's mouth: a robot outside the row whose way enters the
+  /// stretch a robot inside must still drive to come out waits before that robot's way (or is
+  /// sent aside when it stands on it) until the robot inside has left (docs/planners.md).
+  bool hold_row_mouth = false;
+  /// The same for every single-track stretch (the map's corridors: through rows, headland
+  /// stretches between junctions), not only dead-end rows.
+  bool hold_single_track = false;
 };
 
 /// The deferral parameters as registry parameters, declared once and included by every planner
@@ -108,6 +115,7 @@ class DeferralResolver {
     deferred_.clear();
     priority_.clear();
     history_.clear();
+    held_by_.clear();
   }
   bool is_deferred(RobotId r) const { return r < deferred_.size() && deferred_[r].active; }
 
@@ -141,6 +149,12 @@ class DeferralResolver {
   void resolve_cycles(DeferralResult& out);
   void resolve_stalls_and_choose_priority(DeferralResult& out);
   void route_first(routing::RouteSearch& search, DeferralResult& out);
+  /// Row-mouth hold (row_mouth_hold.cpp): robots outside a stretch that a robot inside must
+  /// leave through wait short of that robot's way, or are sent aside off it.
+  void hold_at_mouths(DeferralResult& out);
+  /// Sends robot b to the nearest side node off every node in `avoid_` (filled by the caller)
+  /// for the benefit of `beneficiaries`; false when there is none.
+  bool send_aside(RobotId b, const std::vector<RobotId>& beneficiaries, DeferralResult& out);
 
   /// Sends the root blocker among `group` aside and reports the deadlock.
   void resolve(const std::vector<RobotId>& group, DeadlockKind kind, DeferralResult& out);
@@ -182,6 +196,13 @@ class DeferralResolver {
   const map::Map* indexed_for_ = nullptr;
   std::vector<int> dead_end_of_;     // node -> dead-end row index, -1: in none
   std::vector<int> dead_end_depth_;  // node -> hops from the row's mouth (1: next to it)
+  std::vector<int> corridor_of_;     // node -> index of the map corridor holding it, -1: none
+  std::vector<char> corridor_dead_;  // corridor index -> it is a dead-end row
+
+  // Per instance, the row-mouth hold's scratch.
+  std::vector<RobotId> zone_owner_;  // node -> the robot that must still drive it to come out
+  std::vector<NodeId> zone_nodes_;   // the nodes set in zone_owner_
+  std::vector<RobotId> held_by_;     // robot -> the robot it was held for (kNoRobot: not held)
 };
 
 }  // namespace mrpp::planning
