@@ -166,10 +166,13 @@ const std::vector<std::vector<std::vector<NodeId>>>& FragmentPlanner::last_fragm
 
 namespace {
 
-// FP's deferral defaults: the registry's (the row-mouth hold is off: measured over the farm
-// family it does not pay on its own, docs/planners.md).
+// FP's deferral defaults: the registry's, with the row-mouth hold on. Chosen over the farm family
+// (docs/planners.md): at 5-10 robots it roughly halves the robots stuck at the end on dead-end
+// farms at the same throughput. Measured for FP only: PP and PBS keep it off.
 planning::DeferralParams fragment_deferral_defaults() {
-  return planning::registry_deferral_defaults();
+  planning::DeferralParams d = planning::registry_deferral_defaults();
+  d.hold_row_mouth = true;
+  return d;
 }
 
 struct FragmentSettings {

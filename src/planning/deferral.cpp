@@ -522,9 +522,10 @@ DeferralResult DeferralResolver::update(const PlanningContext& ctx,
   begin(ctx, desired);
   end_finished_deferrals();
   build_wait_for();
+  // Before the deadlocks: a robot held at a row mouth waits by design, not in a deadlock.
+  if (params_.hold_row_mouth || params_.hold_single_track) hold_at_mouths(out);
   resolve_cycles(out);
   resolve_stalls_and_choose_priority(out);
-  if (params_.hold_row_mouth || params_.hold_single_track) hold_at_mouths(out);
   route_first(search, out);
   ctx_ = nullptr;
   holder_ = nullptr;

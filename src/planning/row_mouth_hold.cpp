@@ -53,7 +53,11 @@ void DeferralResolver::hold_at_mouths(DeferralResult& out) {
   // that would hold an active owner is not activated: no two robots hold each other.
   std::vector<RobotId> owners;
   std::vector<std::size_t> ends(n, 0);
+  // A robot inside that has itself stood still for stall_timeout_s is not coming out soon:
+  // holding newcomers for it would only spread its jam onto the headland (measured: it costs
+  // throughput at 20 robots on single-lane dead-end farms); the deadlock rules deal with it.
   for (RobotId a = 0; a < n; ++a) {
+    if (idle_for(ctx.robots[a]) >= params_.stall_timeout_s) continue;
     if ((ends[a] = zone_end(a)) > 0) owners.push_back(a);
   }
   std::stable_sort(owners.begin(), owners.end(), [&](RobotId x, RobotId y) {
@@ -84,10 +88,11 @@ void DeferralResolver::hold_at_mouths(DeferralResult& out) {
   for (RobotId a : active) is_active[a] = 1;
   for (RobotId b = 0; b < n; ++b) {
     const RobotView& bv = ctx.robots[b];
-    if (is_active[b] || is_deferred(b) || priority_[b].active) continue;
-    if (bv.goal == kNoNode || bv.goal == bv.at) continue;
+    if (is_active[b] || bv.goal == kNoNode || bv.goal == bv.at) continue;
     const auto [k, a] = enters(b);
     if (a == kNoRobot) continue;
+    held_by_[b] = a;  // deferred or prioritised too: it is not stalled in a deadlock
+    if (is_deferred(b) || priority_[b].active) continue;
     // Wait short of the robot's way out: at the node before the first one on it.
     const std::span<const NodeId> mine = desired_route(bv);
     const std::span<const NodeId> theirs = desired_route(ctx.robots[a]);
@@ -96,7 +101,6 @@ void DeferralResolver::hold_at_mouths(DeferralResult& out) {
     };
     std::size_t stop = 0;
     while (stop + 1 < k && !on_their_way(mine[stop + 1])) ++stop;
-    held_by_[b] = a;
     if (stop == 0 && on_their_way(bv.at) && !bv.moving()) {
       // It stands on the way out: off it, and off every waiting robot's way.
       avoid_.clear();

@@ -85,6 +85,9 @@ class Farm {
   }
   PlanningContext ctx() const { return {&map_, time_, robots_}; }
   const RobotView& robot(RobotId r) const { return robots_[r]; }
+  /// r has stood still since t (s).
+  void idle_since(RobotId r, double t) { robots_[r].idle_since = t; }
+  void set_time(double t) { time_ = t; }
   /// When each of r's tasks was completed (s).
   const std::vector<double>& done_at(RobotId r) const { return done_at_[r]; }
 
@@ -187,6 +190,31 @@ TEST(RowMouthHold, RobotInsideComesOutFirst) {
     } else {
       EXPECT_GT(f.done_at(a)[0], 25.0);
       EXPECT_GT(deadlocks, 0);
+    }
+  }
+}
+
+// A robot inside that has stood still for stall_timeout_s (60 s) itself holds nobody: it is not
+// coming out soon, and newcomers held for it would only jam the headland (the deadlock rules deal
+// with it). A at d3 has stood still since 0 s behind C, parked at h1 on its way out; at 100 s B
+// at h3, given d2, takes the mouth as it would without the hold (with A fresh, it would wait).
+TEST(RowMouthHold, StalledRobotInsideHoldsNobody) {
+  for (const double a_idle_since : {100.0, 0.0}) {
+    SCOPED_TRACE(a_idle_since);
+    Farm f(kRow);
+    const RobotId a = f.add("A", "d3", {"h0"});
+    f.add("C", "h1", {});
+    const RobotId b = f.add("B", "h3", {"d2"});
+    f.set_time(100.0);
+    f.idle_since(a, a_idle_since);
+    f.idle_since(b, 100.0);
+    auto fp = space_time(true);
+    const Plan p = f.step(*fp);
+    if (a_idle_since == 0.0) {
+      ASSERT_GE(p.paths[b].size(), 2u);
+      EXPECT_EQ(f.name(p.paths[b][1]), "h2");
+    } else {
+      EXPECT_LT(p.paths[b].size(), 2u);
     }
   }
 }
