@@ -6,7 +6,55 @@
 namespace mrpp::routing {
 
 RouteSearch::RouteSearch(const map::Map& m)
-    : map_(&m), labels_(m.node_count()), closed_(m.node_count(), 0) {}
+    : map_(&m), labels_(m.node_count()), closed_(m.node_count(), 0) {
+  lay_out_runs();
+}
+
+void RouteSearch::lay_out_runs() {
+  const map::Map& m = *map_;
+  const std::size_t n = m.node_count();
+  if (n == 0 || m.edge_count() >= kRunContinues) return;  // no room for the flag: arc by arc
+  arc_base_ = m.arcs(0).data();
+  const auto index = [&](const map::Arc& a) { return static_cast<std::uint32_t>(&a - arc_base_); };
+  const std::size_t arc_count =
+      static_cast<std::size_t>(m.arcs(n - 1).data() + m.arcs(n - 1).size() - arc_base_);
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  // next[a]: for a = u -> v, the only arc out of v not back to u, where there is exactly one.
+  // Each arc follows at most one other (the graph has no duplicate edges), so the arcs fall into
+  // simple runs and closed loops.
+  std::vector<std::uint32_t> next(arc_count, kNone);
+  std::vector<char> follows(arc_count, 0);
+  for (NodeId u = 0; u < n; ++u) {
+    for (const map::Arc& a : m.arcs(u)) {
+      const map::Arc* only = nullptr;
+      int count = 0;
+      for (const map::Arc& b : m.arcs(a.to)) {
+        if (b.to == u) continue;
+        only = &b;
+        ++count;
+      }
+      if (count != 1) continue;
+      next[index(a)] = index(*only);
+      follows[index(*only)] = 1;
+    }
+  }
+  step_of_arc_.assign(arc_count, kNone);
+  steps_.clear();
+  steps_.reserve(arc_count);
+  const auto lay = [&](std::uint32_t a) {
+    while (a != kNone && step_of_arc_[a] == kNone) {
+      step_of_arc_[a] = static_cast<std::uint32_t>(steps_.size());
+      const map::Arc& arc = arc_base_[a];
+      steps_.push_back({arc.length, arc.to, arc.edge});
+      a = next[a];
+      if (a != kNone && step_of_arc_[a] == kNone) steps_.back().edge_and_run |= kRunContinues;
+    }
+  };
+  for (std::uint32_t a = 0; a < arc_count; ++a) {
+    if (!follows[a]) lay(a);
+  }
+  for (std::uint32_t a = 0; a < arc_count; ++a) lay(a);  // the loops
+}
 
 // Inlined: the corridor walk calls it at every step, and the call itself cost a measurable
 // share of the search.
@@ -36,6 +84,8 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     generation_ = 1;
   }
   const bool by_time = options.metric == CostMetric::kTime;
+  // Runs hold lengths, so walk by them on distance only.
+  const bool by_steps = !by_time && !steps_.empty();
   auto cost_of = [&](const map::Arc& arc) {
     return by_time ? arc.length / std::min(options.speed, arc.max_speed) : arc.length;
   };
@@ -122,12 +172,29 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       NodeId prev = u, cur = arc.to;
       double ng = item.g + cost_of(arc);
       bool keep = true;
+      std::uint32_t step = by_steps ? step_of_arc_[&arc - arc_base_] : 0;
       for (std::size_t steps = 0;; ++steps) {
         if (closed_[cur] == generation_ || steps > m.node_count()) {
           keep = false;
           break;
         }
         if (cur == goal) break;
+        if (by_steps && (steps_[step].edge_and_run & kRunContinues)) {
+          // The map's only way on: what continuation() would find, read in run order, with the
+          // same checks in the same order (so the same nodes are marked touched).
+          const Step& s = steps_[++step];
+          if ((options.permissions &&
+               !options.permissions->allows(s.edge_and_run & ~kRunContinues)) ||
+              blocked(s.to, options)) {
+            keep = false;
+            break;
+          }
+          ++skipped_;
+          ng += s.length;
+          prev = cur;
+          cur = s.to;
+          continue;
+        }
         const Continuation next = continuation(prev, cur, options);
         if (next.count != 1) {
           keep = next.count > 1;
@@ -137,6 +204,7 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
         ng += cost_of(*next.arc);
         prev = cur;
         cur = next.arc->to;
+        if (by_steps) step = step_of_arc_[next.arc - arc_base_];
       }
       if (!keep) continue;
       Label& lv = labels_[cur];

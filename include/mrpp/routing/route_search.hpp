@@ -77,6 +77,19 @@ class RouteSearch {
     const map::Arc* arc = nullptr;
   };
   Continuation continuation(NodeId prev, NodeId cur, const SearchOptions& options) const;
+  /// Every arc of the map, laid out run by run: where an arc u -> v is followed by the only arc
+  /// out of v that does not go back to u (a row, a stretch of headland), that arc is the next
+  /// step, so a corridor walk reads its steps in order instead of scanning each node's arcs.
+  struct Step {
+    double length;
+    NodeId to;
+    std::uint32_t edge_and_run;  ///< the arc's edge; the top bit: the next step is its run's next
+  };
+  static constexpr std::uint32_t kRunContinues = 0x80000000u;
+  std::vector<Step> steps_;
+  std::vector<std::uint32_t> step_of_arc_;  ///< by the arc's index in the map's packed arcs
+  const map::Arc* arc_base_ = nullptr;
+  void lay_out_runs();
   static bool blocked(NodeId n, const SearchOptions& options) {
     if (!options.blocked) return false;
     if (options.touched) (*options.touched)[n >> 6] |= std::uint64_t{1} << (n & 63);
