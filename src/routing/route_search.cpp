@@ -13,7 +13,7 @@ RouteSearch::RouteSearch(const map::Map& m)
 void RouteSearch::lay_out_runs() {
   const map::Map& m = *map_;
   const std::size_t n = m.node_count();
-  if (n == 0 || m.edge_count() >= kRunContinues) return;  // no room for the flag: arc by arc
+  if (n == 0 || m.edge_count() > kEdgeBits) return;  // no room for the flags: arc by arc
   arc_base_ = m.arcs(0).data();
   const auto index = [&](const map::Arc& a) { return static_cast<std::uint32_t>(&a - arc_base_); };
   const std::size_t arc_count =
@@ -23,7 +23,7 @@ void RouteSearch::lay_out_runs() {
   // Each arc follows at most one other (the graph has no duplicate edges), so the arcs fall into
   // simple runs and closed loops.
   std::vector<std::uint32_t> next(arc_count, kNone);
-  std::vector<char> follows(arc_count, 0);
+  std::vector<char> follows(arc_count, 0), dead_end(arc_count, 0);
   for (NodeId u = 0; u < n; ++u) {
     for (const map::Arc& a : m.arcs(u)) {
       const map::Arc* only = nullptr;
@@ -33,6 +33,7 @@ void RouteSearch::lay_out_runs() {
         only = &b;
         ++count;
       }
+      dead_end[index(a)] = count == 0;
       if (count != 1) continue;
       next[index(a)] = index(*only);
       follows[index(*only)] = 1;
@@ -41,9 +42,12 @@ void RouteSearch::lay_out_runs() {
   step_of_arc_.assign(arc_count, kNone);
   steps_.clear();
   steps_.reserve(arc_count);
+  std::vector<std::uint32_t> arc_at;  // the inverse of step_of_arc_
+  arc_at.reserve(arc_count);
   const auto lay = [&](std::uint32_t a) {
     while (a != kNone && step_of_arc_[a] == kNone) {
       step_of_arc_[a] = static_cast<std::uint32_t>(steps_.size());
+      arc_at.push_back(a);
       const map::Arc& arc = arc_base_[a];
       steps_.push_back({arc.length, arc.to, arc.edge});
       a = next[a];
@@ -54,6 +58,15 @@ void RouteSearch::lay_out_runs() {
     if (!follows[a]) lay(a);
   }
   for (std::uint32_t a = 0; a < arc_count; ++a) lay(a);  // the loops
+  // Each run's last step, and whether the run ends in a dead end, for every step of it.
+  run_end_.assign(steps_.size(), 0);
+  for (std::size_t p = steps_.size(); p-- > 0;) {
+    const bool last = !(steps_[p].edge_and_run & kRunContinues);
+    run_end_[p] = last ? static_cast<std::uint32_t>(p) : run_end_[p + 1];
+    const bool dead =
+        last ? dead_end[arc_at[p]] != 0 : (steps_[p + 1].edge_and_run & kRunDeadEnds) != 0;
+    if (dead) steps_[p].edge_and_run |= kRunDeadEnds;
+  }
 }
 
 // Inlined: the corridor walk calls it at every step, and the call itself cost a measurable
@@ -85,7 +98,22 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
   }
   const bool by_time = options.metric == CostMetric::kTime;
   // Runs hold lengths, so walk by them on distance only.
-  const bool by_steps = !by_time && !steps_.empty();
+  const bool by_steps = options.by_runs && !by_time && !steps_.empty();
+  goal_steps_.clear();
+  if (by_steps) {
+    for (NodeId w : m.neighbours(goal)) {
+      for (const map::Arc& a : m.arcs(w)) {
+        if (a.to == goal) goal_steps_.push_back(step_of_arc_[&a - arc_base_]);
+      }
+    }
+  }
+  // Whether the goal is a node the run reaches after step p (the head of a later step of it).
+  const auto goal_on_run = [&](std::uint32_t p) {
+    for (std::uint32_t q : goal_steps_) {
+      if (q > p && q <= run_end_[p]) return true;
+    }
+    return false;
+  };
   auto cost_of = [&](const map::Arc& arc) {
     return by_time ? arc.length / std::min(options.speed, arc.max_speed) : arc.length;
   };
@@ -173,18 +201,28 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       double ng = item.g + cost_of(arc);
       bool keep = true;
       std::uint32_t step = by_steps ? step_of_arc_[&arc - arc_base_] : 0;
+      bool fresh_step = true;  // `step` was just found, not walked to along its run
       for (std::size_t steps = 0;; ++steps) {
         if (closed_[cur] == generation_ || steps > m.node_count()) {
           keep = false;
           break;
         }
         if (cur == goal) break;
+        if (by_steps && fresh_step) {
+          fresh_step = false;
+          // A run into a dead end without the goal on it can only be dropped, whatever the
+          // state of its nodes: skip it without reading them (the answer does not depend on
+          // them, so they are not marked touched either).
+          if ((steps_[step].edge_and_run & kRunDeadEnds) && !goal_on_run(step)) {
+            keep = false;
+            break;
+          }
+        }
         if (by_steps && (steps_[step].edge_and_run & kRunContinues)) {
           // The map's only way on: what continuation() would find, read in run order, with the
           // same checks in the same order (so the same nodes are marked touched).
           const Step& s = steps_[++step];
-          if ((options.permissions &&
-               !options.permissions->allows(s.edge_and_run & ~kRunContinues)) ||
+          if ((options.permissions && !options.permissions->allows(s.edge_and_run & kEdgeBits)) ||
               blocked(s.to, options)) {
             keep = false;
             break;
@@ -204,7 +242,10 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
         ng += cost_of(*next.arc);
         prev = cur;
         cur = next.arc->to;
-        if (by_steps) step = step_of_arc_[next.arc - arc_base_];
+        if (by_steps) {
+          step = step_of_arc_[next.arc - arc_base_];
+          fresh_step = true;
+        }
       }
       if (!keep) continue;
       Label& lv = labels_[cur];

@@ -36,6 +36,9 @@ struct SearchOptions {
   /// read. The search reads nothing else that can change, so while none of these nodes changes
   /// status, the same search gives the same answer (sized and cleared by the search).
   std::vector<std::uint64_t>* touched = nullptr;
+  /// Walk corridors by the runs laid out once per map (and skip runs into dead ends without the
+  /// goal). False walks arc by arc: the same routes, kept as the reference the tests compare with.
+  bool by_runs = true;
 };
 
 struct Route {
@@ -83,10 +86,15 @@ class RouteSearch {
   struct Step {
     double length;
     NodeId to;
-    std::uint32_t edge_and_run;  ///< the arc's edge; the top bit: the next step is its run's next
+    std::uint32_t edge_and_run;  ///< the arc's edge, and the flags below
   };
   static constexpr std::uint32_t kRunContinues = 0x80000000u;
+  /// Flag: the run ends in a dead end (its last node has no way on but back).
+  static constexpr std::uint32_t kRunDeadEnds = 0x40000000u;
+  static constexpr std::uint32_t kEdgeBits = kRunDeadEnds - 1;
   std::vector<Step> steps_;
+  std::vector<std::uint32_t> run_end_;      ///< by step: the last step of its run
+  std::vector<std::uint32_t> goal_steps_;   ///< steps into the goal (scratch of shortest)
   std::vector<std::uint32_t> step_of_arc_;  ///< by the arc's index in the map's packed arcs
   const map::Arc* arc_base_ = nullptr;
   void lay_out_runs();
