@@ -222,6 +222,7 @@ std::optional<routing::Route> BasePlanner::route_for_active(const RobotView& r,
     return route;
   }
   const bool plain = blocked == &s.held && !s.held_has_extra && s.instance_logged;
+  s.open_route = {};
   if (plain) {
     routing::Route reused;
     if (s.reuse_filtered(r, *blocked, reused)) return reused;
@@ -239,6 +240,10 @@ std::optional<routing::Route> BasePlanner::route_for_active(const RobotView& r,
   so.speed = r.speed();
   so.permissions = r.permissions;
   so.blocked = blocked;
+  if (!s.open_route.empty()) {
+    so.upper_bound = s.open_route_length;
+    so.bound_route = s.open_route;
+  }
   State::SearchMemo* memo = nullptr;
   if (memoised) {
     if (s.memo.size() != ctx().robots.size()) s.memo.assign(ctx().robots.size(), {});
@@ -345,8 +350,12 @@ bool BasePlanner::State::reuse_filtered(const RobotView& r, const routing::NodeS
     if (f.node != r.goal && !passable(f.node, blocked)) continue;
     if (routing::distance_lower_bound(m, r.at, f.node) +
             routing::distance_lower_bound(m, f.node, r.goal) <
-        rest - 1e-9)
+        rest - 1e-9) {
+      // Still open, so still an upper bound for the search that decides.
+      open_route_length = rest;
+      open_route = std::span<const NodeId>(c.nodes).subspan(from);
       return false;
+    }
   }
   ++reused_filtered;
   c.instance = instance;  // shortest on this instance's map too

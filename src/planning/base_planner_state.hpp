@@ -72,6 +72,10 @@ struct BasePlanner::State {
   bool passable(NodeId f, const routing::NodeSet& blocked) const;
   std::vector<FilteredRoute> filtered;
   std::size_t reused_filtered = 0;
+  /// Set by reuse_filtered when the cached route is still open but a freed node might shorten
+  /// it: its length from r.at and its nodes (into `filtered`), an upper bound for the search.
+  double open_route_length = 0.0;
+  std::span<const NodeId> open_route;
 
   // ---- searches repeated while nothing they read changed
   // -----------------------------------------

@@ -60,9 +60,11 @@ void RouteSearch::lay_out_runs() {
   for (std::uint32_t a = 0; a < arc_count; ++a) lay(a);  // the loops
   // Each run's last step, and whether the run ends in a dead end, for every step of it.
   run_end_.assign(steps_.size(), 0);
+  run_rest_.assign(steps_.size(), 0.0);
   for (std::size_t p = steps_.size(); p-- > 0;) {
     const bool last = !(steps_[p].edge_and_run & kRunContinues);
     run_end_[p] = last ? static_cast<std::uint32_t>(p) : run_end_[p + 1];
+    run_rest_[p] = last ? 0.0 : steps_[p + 1].length + run_rest_[p + 1];
     const bool dead =
         last ? dead_end[arc_at[p]] != 0 : (steps_[p + 1].edge_and_run & kRunDeadEnds) != 0;
     if (dead) steps_[p].edge_and_run |= kRunDeadEnds;
@@ -114,6 +116,11 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     }
     return false;
   };
+  const bool bounded = by_steps && options.upper_bound < std::numeric_limits<double>::infinity();
+  const double prune_above = options.upper_bound + 1e-7 * (1.0 + options.upper_bound);
+  if (bounded && options.touched) {
+    for (NodeId n : options.bound_route) (*options.touched)[n >> 6] |= std::uint64_t{1} << (n & 63);
+  }
   auto cost_of = [&](const map::Arc& arc) {
     return by_time ? arc.length / std::min(options.speed, arc.max_speed) : arc.length;
   };
@@ -214,6 +221,14 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
           // state of its nodes: skip it without reading them (the answer does not depend on
           // them, so they are not marked touched either).
           if ((steps_[step].edge_and_run & kRunDeadEnds) && !goal_on_run(step)) {
+            keep = false;
+            break;
+          }
+          // Any label this walk makes is at the run's end or beyond, and f never falls along a
+          // way (h is consistent): above the bound, it would never be popped before the goal.
+          // (The margin covers the rounding of run_rest_, summed in another order than ng.)
+          if (bounded && !goal_on_run(step) &&
+              ng + run_rest_[step] + h(steps_[run_end_[step]].to) > prune_above) {
             keep = false;
             break;
           }

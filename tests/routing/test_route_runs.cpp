@@ -94,8 +94,56 @@ void expect_same(const std::optional<routing::Route>& a, const std::optional<rou
 }
 
 struct Tally {
-  int found = 0, fewer_touched = 0, repeated = 0;
+  int found = 0, fewer_touched = 0, repeated = 0, bounded = 0, bound_pruned = 0;
 };
+
+// A route found before stays open on a changed map (nodes off it freed or blocked at random): a
+// search given its length as the upper bound answers as one without, and its answer depends on
+// nothing but the nodes it marked touched.
+void check_bound(const Map& m, std::mt19937& rng, const routing::Route& open,
+                 const routing::NodeSet& before, routing::SearchOptions so, Tally& tally,
+                 const std::string& where) {
+  const NodeId s = open.nodes.front(), g = open.nodes.back();
+  std::vector<char> on(m.node_count(), 0);
+  for (NodeId n : open.nodes) on[n] = 1;
+  routing::NodeSet now(m.node_count());
+  for (NodeId n = 0; n < m.node_count(); ++n) {
+    const bool b = on[n] ? false : before.contains(n) != (rng() % 4 == 0);
+    if (b) now.insert(n);
+  }
+  routing::RouteSearch plain(m), bounded(m);
+  std::vector<std::uint64_t> touched_plain, touched_bound;
+  so.blocked = &now;
+  so.by_runs = false;
+  so.touched = &touched_plain;
+  const auto reference = plain.shortest(s, g, so);
+  ASSERT_TRUE(reference.has_value()) << where;  // the open route is there
+  so.by_runs = true;
+  so.touched = &touched_bound;
+  so.upper_bound = open.length;
+  so.bound_route = open.nodes;
+  const auto answer = bounded.shortest(s, g, so);
+  expect_same(answer, reference, where + " (bounded)");
+  ++tally.bounded;
+  std::size_t read_plain = 0, read_bound = 0;
+  for (NodeId n = 0; n < m.node_count(); ++n) {
+    if (on[n]) {
+      EXPECT_TRUE(bit(touched_bound, n)) << where << " bound node " << n;
+    }
+    read_plain += bit(touched_plain, n);
+    read_bound += bit(touched_bound, n);
+  }
+  tally.bound_pruned += read_bound < read_plain;
+  routing::NodeSet flipped(m.node_count());
+  for (NodeId n = 0; n < m.node_count(); ++n) {
+    const bool flip = !bit(touched_bound, n) && n != s && rng() % 2 == 0;
+    if (now.contains(n) != flip) flipped.insert(n);
+  }
+  so.blocked = &flipped;
+  std::vector<std::uint64_t> touched_again;
+  so.touched = &touched_again;
+  expect_same(bounded.shortest(s, g, so), reference, where + " (bounded, untouched flipped)");
+}
 
 void check_map(const Map& m, std::mt19937& rng, Tally& tally, const std::string& label) {
   routing::RobotProfile wide;
@@ -124,6 +172,8 @@ void check_map(const Map& m, std::mt19937& rng, Tally& tally, const std::string&
       const auto by_arcs = arcs.shortest(s, g, so);
       expect_same(by_runs, by_arcs, where);
       tally.found += by_runs.has_value();
+      if (by_runs && by_runs->nodes.size() > 1)
+        check_bound(m, rng, *by_runs, blocked, so, tally, where);
       // Runs read no node the arc-by-arc walk does not; fewer where a dead end was skipped.
       bool fewer = false;
       for (NodeId n = 0; n < m.node_count(); ++n) {
@@ -164,6 +214,8 @@ TEST(RouteRuns, SameAnswersAsArcByArcAndTouchedIsAllTheyDependOn) {
   EXPECT_GT(tally.found, 1000);
   EXPECT_GT(tally.fewer_touched, 100);  // dead ends were skipped
   EXPECT_GT(tally.repeated, 1000);
+  EXPECT_GT(tally.bounded, 1000);
+  EXPECT_GT(tally.bound_pruned, 100);  // the bound dropped walks
 }
 
 TEST(RouteRuns, DeadEndRowsWithoutTheGoalAreNotEntered) {

@@ -39,6 +39,12 @@ struct SearchOptions {
   /// Walk corridors by the runs laid out once per map (and skip runs into dead ends without the
   /// goal). False walks arc by arc: the same routes, kept as the reference the tests compare with.
   bool by_runs = true;
+  /// The cost of a route known to be open on this map (start to goal, every node unblocked and
+  /// every edge allowed), and its nodes; infinity when none is known. With runs, a walk whose
+  /// every label would cost more (f above the bound) is dropped before its nodes are read: the
+  /// answer is the same. The bound's nodes are marked touched, as the answer now rests on them.
+  double upper_bound = std::numeric_limits<double>::infinity();
+  std::span<const NodeId> bound_route;
 };
 
 struct Route {
@@ -94,6 +100,7 @@ class RouteSearch {
   static constexpr std::uint32_t kEdgeBits = kRunDeadEnds - 1;
   std::vector<Step> steps_;
   std::vector<std::uint32_t> run_end_;      ///< by step: the last step of its run
+  std::vector<double> run_rest_;            ///< by step: the length of its run's later steps
   std::vector<std::uint32_t> goal_steps_;   ///< steps into the goal (scratch of shortest)
   std::vector<std::uint32_t> step_of_arc_;  ///< by the arc's index in the map's packed arcs
   const map::Arc* arc_base_ = nullptr;
