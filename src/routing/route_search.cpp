@@ -6,7 +6,70 @@
 namespace mrpp::routing {
 
 RouteSearch::RouteSearch(const map::Map& m)
-    : map_(&m), labels_(m.node_count()), closed_(m.node_count(), 0) {}
+    : map_(&m), labels_(m.node_count()), closed_(m.node_count(), 0) {
+  lay_out_runs();
+}
+
+void RouteSearch::lay_out_runs() {
+  const map::Map& m = *map_;
+  const std::size_t n = m.node_count();
+  if (n == 0 || m.edge_count() > kEdgeBits) return;  // no room for the flags: arc by arc
+  arc_base_ = m.arcs(0).data();
+  const auto index = [&](const map::Arc& a) { return static_cast<std::uint32_t>(&a - arc_base_); };
+  const std::size_t arc_count =
+      static_cast<std::size_t>(m.arcs(n - 1).data() + m.arcs(n - 1).size() - arc_base_);
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  // next[a]: for a = u -> v, the only arc out of v not back to u, where there is exactly one.
+  // Each arc follows at most one other (the graph has no duplicate edges), so the arcs fall into
+  // simple runs and closed loops.
+  std::vector<std::uint32_t> next(arc_count, kNone);
+  std::vector<char> follows(arc_count, 0), dead_end(arc_count, 0);
+  for (NodeId u = 0; u < n; ++u) {
+    for (const map::Arc& a : m.arcs(u)) {
+      const map::Arc* only = nullptr;
+      int count = 0;
+      for (const map::Arc& b : m.arcs(a.to)) {
+        if (b.to == u) continue;
+        only = &b;
+        ++count;
+      }
+      dead_end[index(a)] = count == 0;
+      if (count != 1) continue;
+      next[index(a)] = index(*only);
+      follows[index(*only)] = 1;
+    }
+  }
+  step_of_arc_.assign(arc_count, kNone);
+  steps_.clear();
+  steps_.reserve(arc_count);
+  std::vector<std::uint32_t> arc_at;  // the inverse of step_of_arc_
+  arc_at.reserve(arc_count);
+  const auto lay = [&](std::uint32_t a) {
+    while (a != kNone && step_of_arc_[a] == kNone) {
+      step_of_arc_[a] = static_cast<std::uint32_t>(steps_.size());
+      arc_at.push_back(a);
+      const map::Arc& arc = arc_base_[a];
+      steps_.push_back({arc.length, arc.to, arc.edge});
+      a = next[a];
+      if (a != kNone && step_of_arc_[a] == kNone) steps_.back().edge_and_run |= kRunContinues;
+    }
+  };
+  for (std::uint32_t a = 0; a < arc_count; ++a) {
+    if (!follows[a]) lay(a);
+  }
+  for (std::uint32_t a = 0; a < arc_count; ++a) lay(a);  // the loops
+  // Each run's last step, and whether the run ends in a dead end, for every step of it.
+  run_end_.assign(steps_.size(), 0);
+  run_rest_.assign(steps_.size(), 0.0);
+  for (std::size_t p = steps_.size(); p-- > 0;) {
+    const bool last = !(steps_[p].edge_and_run & kRunContinues);
+    run_end_[p] = last ? static_cast<std::uint32_t>(p) : run_end_[p + 1];
+    run_rest_[p] = last ? 0.0 : steps_[p + 1].length + run_rest_[p + 1];
+    const bool dead =
+        last ? dead_end[arc_at[p]] != 0 : (steps_[p + 1].edge_and_run & kRunDeadEnds) != 0;
+    if (dead) steps_[p].edge_and_run |= kRunDeadEnds;
+  }
+}
 
 // Inlined: the corridor walk calls it at every step, and the call itself cost a measurable
 // share of the search.
@@ -36,6 +99,28 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
     generation_ = 1;
   }
   const bool by_time = options.metric == CostMetric::kTime;
+  // Runs hold lengths, so walk by them on distance only.
+  const bool by_steps = options.by_runs && !by_time && !steps_.empty();
+  goal_steps_.clear();
+  if (by_steps) {
+    for (NodeId w : m.neighbours(goal)) {
+      for (const map::Arc& a : m.arcs(w)) {
+        if (a.to == goal) goal_steps_.push_back(step_of_arc_[&a - arc_base_]);
+      }
+    }
+  }
+  // Whether the goal is a node the run reaches after step p (the head of a later step of it).
+  const auto goal_on_run = [&](std::uint32_t p) {
+    for (std::uint32_t q : goal_steps_) {
+      if (q > p && q <= run_end_[p]) return true;
+    }
+    return false;
+  };
+  const bool bounded = by_steps && options.upper_bound < std::numeric_limits<double>::infinity();
+  const double prune_above = options.upper_bound + 1e-7 * (1.0 + options.upper_bound);
+  if (bounded && options.touched) {
+    for (NodeId n : options.bound_route) (*options.touched)[n >> 6] |= std::uint64_t{1} << (n & 63);
+  }
   auto cost_of = [&](const map::Arc& arc) {
     return by_time ? arc.length / std::min(options.speed, arc.max_speed) : arc.length;
   };
@@ -122,12 +207,47 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       NodeId prev = u, cur = arc.to;
       double ng = item.g + cost_of(arc);
       bool keep = true;
+      std::uint32_t step = by_steps ? step_of_arc_[&arc - arc_base_] : 0;
+      bool fresh_step = true;  // `step` was just found, not walked to along its run
       for (std::size_t steps = 0;; ++steps) {
         if (closed_[cur] == generation_ || steps > m.node_count()) {
           keep = false;
           break;
         }
         if (cur == goal) break;
+        if (by_steps && fresh_step) {
+          fresh_step = false;
+          // A run into a dead end without the goal on it can only be dropped, whatever the
+          // state of its nodes: skip it without reading them (the answer does not depend on
+          // them, so they are not marked touched either).
+          if ((steps_[step].edge_and_run & kRunDeadEnds) && !goal_on_run(step)) {
+            keep = false;
+            break;
+          }
+          // Any label this walk makes is at the run's end or beyond, and f never falls along a
+          // way (h is consistent): above the bound, it would never be popped before the goal.
+          // (The margin covers the rounding of run_rest_, summed in another order than ng.)
+          if (bounded && !goal_on_run(step) &&
+              ng + run_rest_[step] + h(steps_[run_end_[step]].to) > prune_above) {
+            keep = false;
+            break;
+          }
+        }
+        if (by_steps && (steps_[step].edge_and_run & kRunContinues)) {
+          // The map's only way on: what continuation() would find, read in run order, with the
+          // same checks in the same order (so the same nodes are marked touched).
+          const Step& s = steps_[++step];
+          if ((options.permissions && !options.permissions->allows(s.edge_and_run & kEdgeBits)) ||
+              blocked(s.to, options)) {
+            keep = false;
+            break;
+          }
+          ++skipped_;
+          ng += s.length;
+          prev = cur;
+          cur = s.to;
+          continue;
+        }
         const Continuation next = continuation(prev, cur, options);
         if (next.count != 1) {
           keep = next.count > 1;
@@ -137,6 +257,10 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
         ng += cost_of(*next.arc);
         prev = cur;
         cur = next.arc->to;
+        if (by_steps) {
+          step = step_of_arc_[next.arc - arc_base_];
+          fresh_step = true;
+        }
       }
       if (!keep) continue;
       Label& lv = labels_[cur];

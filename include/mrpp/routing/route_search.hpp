@@ -36,6 +36,15 @@ struct SearchOptions {
   /// read. The search reads nothing else that can change, so while none of these nodes changes
   /// status, the same search gives the same answer (sized and cleared by the search).
   std::vector<std::uint64_t>* touched = nullptr;
+  /// Walk corridors by the runs laid out once per map (and skip runs into dead ends without the
+  /// goal). False walks arc by arc: the same routes, kept as the reference the tests compare with.
+  bool by_runs = true;
+  /// The cost of a route known to be open on this map (start to goal, every node unblocked and
+  /// every edge allowed), and its nodes; infinity when none is known. With runs, a walk whose
+  /// every label would cost more (f above the bound) is dropped before its nodes are read: the
+  /// answer is the same. The bound's nodes are marked touched, as the answer now rests on them.
+  double upper_bound = std::numeric_limits<double>::infinity();
+  std::span<const NodeId> bound_route;
 };
 
 struct Route {
@@ -77,6 +86,25 @@ class RouteSearch {
     const map::Arc* arc = nullptr;
   };
   Continuation continuation(NodeId prev, NodeId cur, const SearchOptions& options) const;
+  /// Every arc of the map, laid out run by run: where an arc u -> v is followed by the only arc
+  /// out of v that does not go back to u (a row, a stretch of headland), that arc is the next
+  /// step, so a corridor walk reads its steps in order instead of scanning each node's arcs.
+  struct Step {
+    double length;
+    NodeId to;
+    std::uint32_t edge_and_run;  ///< the arc's edge, and the flags below
+  };
+  static constexpr std::uint32_t kRunContinues = 0x80000000u;
+  /// Flag: the run ends in a dead end (its last node has no way on but back).
+  static constexpr std::uint32_t kRunDeadEnds = 0x40000000u;
+  static constexpr std::uint32_t kEdgeBits = kRunDeadEnds - 1;
+  std::vector<Step> steps_;
+  std::vector<std::uint32_t> run_end_;      ///< by step: the last step of its run
+  std::vector<double> run_rest_;            ///< by step: the length of its run's later steps
+  std::vector<std::uint32_t> goal_steps_;   ///< steps into the goal (scratch of shortest)
+  std::vector<std::uint32_t> step_of_arc_;  ///< by the arc's index in the map's packed arcs
+  const map::Arc* arc_base_ = nullptr;
+  void lay_out_runs();
   static bool blocked(NodeId n, const SearchOptions& options) {
     if (!options.blocked) return false;
     if (options.touched) (*options.touched)[n >> 6] |= std::uint64_t{1} << (n & 63);
