@@ -280,7 +280,7 @@ bool CorridorPlanner::screen(const planning::PlanningContext& ctx,
   if (cap_ < 0) return false;
   admission_.update(
       ctx, cap_, [this](const planning::RobotView& r) { return empty_map_route(r); },
-      opt_.admit_age_s, opt_.admit_count_in_way);
+      opt_.admit_age_s, opt_.admit_count_in_way, opt_.hold_out);
   bool any = false;
   for (planning::RobotView& r : view) {
     if (!admission_.held(r.id)) continue;
@@ -391,6 +391,10 @@ planning::PlannerInfo corridor_planner_info() {
           "admit_count_in_way", [](S& s) -> bool& { return s.corridor.admit_count_in_way; },
           "the admission cap counts robots admitted for standing in an admitted robot's way too "
           "(false: only those admitted in order count)")
+      .declare_bool(
+          "hold_out", [](S& s) -> bool& { return s.corridor.hold_out; },
+          "held robots standing in a dead-end row wait at a free wide place outside the rows "
+          "(false: deeper in their row)")
       .declare_double(
           "pass_slack_m", [](S& s) -> double& { return s.corridor.pass_slack_m; },
           "a robot standing on a branching node a few nodes ahead is driven round when that costs "

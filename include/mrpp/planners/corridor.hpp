@@ -161,6 +161,9 @@ struct CorridorOptions {
   /// The admission cap counts the robots admitted for standing in an admitted robot's way too:
   /// it bounds the robots active in the corridor system, not only those let go by the order.
   bool admit_count_in_way = true;
+  /// Held robots standing in a dead-end row wait at a wide place outside the rows
+  /// (corridor_hold_place.hpp) instead of deeper in the row.
+  bool hold_out = true;
   /// Time window (s): a robot reserves its way, and asks for the corridors on it, only as far as
   /// it drives within this many seconds (corridor_time_windows.hpp); <= 0: its whole free way.
   double horizon_s = 30.0;

@@ -21,6 +21,7 @@
 #include <span>
 #include <vector>
 
+#include "mrpp/planners/corridor_hold_place.hpp"
 #include "mrpp/planning/planner.hpp"
 
 namespace mrpp::planners {
@@ -35,15 +36,19 @@ class CorridorAdmission {
   /// (corridor_admission_order.hpp); 0: strictly oldest first.
   /// `count_in_way`: the cap counts robots admitted for standing in the way too (at least two
   /// are admitted by the order all the same); otherwise only those admitted by the order.
+  /// `hold_out`: a held robot standing in a dead-end row waits at a wide place outside the rows
+  /// (corridor_hold_place.hpp) where one is free, instead of deeper in its row.
   void update(const planning::PlanningContext& ctx, int cap, const Way& way,
-              double age_limit_s = 0.0, bool count_in_way = false);
+              double age_limit_s = 0.0, bool count_in_way = false, bool hold_out = false);
   /// Robots with a goal that are not admitted: hold where they stand.
   bool held(RobotId r) const { return r < held_.size() && held_[r] != 0; }
   bool admitted(RobotId r) const { return r < admitted_.size() && admitted_[r] != 0; }
   /// Admitted robots with a goal at the last update (may exceed the cap: robots in the way).
   std::size_t admitted_count() const { return count_; }
-  /// Where a held robot should wait: standing in a dead-end row, the deepest node it can reach
-  /// there over free nodes on no admitted robot's way (kNoNode: stay where it stands). Held
+  /// Where a held robot should wait: standing in a dead-end row, with hold_out the nearest free
+  /// wide place off the admitted robots' ways (kept until it is there or the place is taken),
+  /// else the deepest node it can reach in its row over free nodes on no admitted robot's way
+  /// (kNoNode: stay where it stands). Held
   /// robots packed at the dead ends are behind no goal: goals are only given on free nodes.
   NodeId hold_at(RobotId r) const { return r < hold_at_.size() ? hold_at_[r] : kNoNode; }
   /// Is v on the way of an admitted robot (at the last update)?
@@ -57,12 +62,14 @@ class CorridorAdmission {
   void reset() { admitted_.clear(); }
 
  private:
-  void place_held(const planning::PlanningContext& ctx);
+  void place_held(const planning::PlanningContext& ctx, bool hold_out);
   std::vector<char> admitted_, held_;
   std::vector<double> task_;    // per robot: task_start_time of the task it was admitted for
   std::vector<char> on_way_;    // per node: on an admitted robot's way (during update)
   std::vector<char> way_mark_;  // the same, kept after update (for tests)
   std::vector<NodeId> hold_at_;
+  std::vector<NodeId> park_;  // per robot: the wide place it was sent to (kNoNode: none)
+  HoldPlaces places_;
   std::vector<RobotId> at_node_;  // per node: robot standing or arriving there
   const map::Map* dead_for_ = nullptr;
   std::vector<int> deeper_;        // per node in a dead-end row: the next node deeper (-1: none)

@@ -12,13 +12,14 @@ namespace mrpp::planners {
 namespace {
 constexpr char kByAge = 1, kInTheWay = 2;  // how a robot was admitted
 constexpr int kMinByAge = 2;
+constexpr std::size_t kHoldSearchNodes = 256;  // nodes searched for a wide place to wait at
 bool has_task(const planning::RobotView& r) {
   return r.goal != kNoNode && r.goal != r.at;
 }
 }  // namespace
 
 void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, const Way& way,
-                               double age_limit_s, bool count_in_way) {
+                               double age_limit_s, bool count_in_way, bool hold_out) {
   const std::size_t n = ctx.robots.size();
   admitted_.resize(n, 0);
   task_.resize(n, 0.0);
@@ -95,17 +96,18 @@ void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, co
     admit(ctx.robots[waiting[next]], kByAge);
   }
   for (RobotId w : waiting) held_[w] = !admitted_[w];
-  place_held(ctx);
+  place_held(ctx, hold_out);
   way_mark_.assign(on_way_.begin(), on_way_.end());
   for (NodeId v : marked_) on_way_[v] = 0;
   marked_.clear();
 }
 
-void CorridorAdmission::place_held(const planning::PlanningContext& ctx) {
+void CorridorAdmission::place_held(const planning::PlanningContext& ctx, bool hold_out) {
   const map::Map& m = *ctx.map;
   if (dead_for_ != &m) {
     // Dead-end rows: each node's next node towards the dead end.
     dead_for_ = &m;
+    places_ = HoldPlaces(m);
     deeper_.assign(m.node_count(), -1);
     for (const map::Corridor& k : m.corridors()) {
       const bool dead_a = k.end_a == k.nodes.front(), dead_b = k.end_b == k.nodes.back();
@@ -124,8 +126,23 @@ void CorridorAdmission::place_held(const planning::PlanningContext& ctx) {
     if (r.leaving != kNoNode) at_node_[r.leaving] = r.id;
   }
   hold_at_.assign(ctx.robots.size(), kNoNode);
+  park_.resize(ctx.robots.size(), kNoNode);
+  const auto free = [&](NodeId w) { return at_node_[w] == kNoRobot && !on_way_[w]; };
   for (const planning::RobotView& r : ctx.robots) {
-    if (!held_[r.id] || r.moving()) continue;
+    NodeId& p = park_[r.id];
+    if (!hold_out || !held_[r.id] || p == r.at) p = kNoNode;
+    // On its way to a wide place: keep it while the place stays free and off the ways.
+    if (p != kNoNode && (on_way_[p] || (at_node_[p] != kNoRobot && at_node_[p] != r.id)))
+      p = kNoNode;
+    if (p == kNoNode && hold_out && held_[r.id] && !r.moving() && places_.in_dead_end(r.at))
+      p = places_.nearest(r.at, free, kHoldSearchNodes);
+    if (p != kNoNode) {
+      hold_at_[r.id] = p;
+      at_node_[p] = r.id;  // one robot per place
+    }
+  }
+  for (const planning::RobotView& r : ctx.robots) {
+    if (!held_[r.id] || r.moving() || hold_at_[r.id] != kNoNode) continue;
     NodeId v = r.at;
     for (int d = deeper_[v]; d >= 0; d = deeper_[v]) {
       const auto next = static_cast<NodeId>(d);
