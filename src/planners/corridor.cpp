@@ -368,71 +368,66 @@ void CorridorPlanner::report(planning::Plan& plan) const {
 }
 
 planning::PlannerInfo corridor_planner_info() {
-  struct S {
-    CorridorOptions corridor;
-    planning::DeferralParams deferral = planning::registry_deferral_defaults();
-  };
-  planning::ParamDeclarations<S> p;
+  using O = CorridorOptions;
+  planning::ParamDeclarations<O> p;
   p.declare_int(
-       "stop_candidates", [](S& s) -> int& { return s.corridor.stop_candidates; },
+       "stop_candidates", &O::stop_candidates,
        "stopping places tried back from the furthest free node before a robot waits where it is")
       .declare_int(
-          "aside_nodes", [](S& s) -> int& { return s.corridor.aside_nodes; },
+          "aside_nodes", &O::aside_nodes,
           "nodes searched for a place to step aside to when a robot stands in a cycle of waiting "
           "(0: never step aside)")
       .declare_bool(
-          "wait_off_claims", [](S& s) -> bool& { return s.corridor.wait_off_claims; },
+          "wait_off_claims", &O::wait_off_claims,
           "robots stop only where no other robot's claim passes (but at their goal or in a convoy)")
       .declare_bool(
-          "share_dead_ends", [](S& s) -> bool& { return s.corridor.share_dead_ends; },
+          "share_dead_ends", &O::share_dead_ends,
           "dead ends shared by several robots, ordered by the safety check (false: one at a time)")
       .declare_int(
-          "admit_cap", [](S& s) -> int& { return s.corridor.admit_cap; },
+          "admit_cap", &O::admit_cap,
           "admission control: at most this many robots pursue their tasks at once, oldest task "
           "first, the others hold where they stand (0: derived from the map; -1: no metering)",
           -1)
       .declare_double(
-          "admit_age_s", [](S& s) -> double& { return s.corridor.admit_age_s; },
+          "admit_age_s", &O::admit_age_s,
           "admission order: below this task age (s) held robots that can go alone (no held robot "
           "on their way) are admitted first, from it on strictly the oldest (0: always oldest)",
           0.0)
       .declare_bool(
-          "admit_count_in_way", [](S& s) -> bool& { return s.corridor.admit_count_in_way; },
+          "admit_count_in_way", &O::admit_count_in_way,
           "the admission cap counts robots admitted for standing in an admitted robot's way too "
           "(false: only those admitted in order count)")
       .declare_bool(
-          "hold_out", [](S& s) -> bool& { return s.corridor.hold_out; },
+          "hold_out", &O::hold_out,
           "held robots standing in a dead-end row wait at a free wide place outside the rows "
           "(false: deeper in their row)")
       .declare_double(
-          "pass_slack_m", [](S& s) -> double& { return s.corridor.pass_slack_m; },
+          "pass_slack_m", &O::pass_slack_m,
           "a robot standing on a branching node a few nodes ahead is driven round when that costs "
           "at most this many metres more (0: never)")
       .declare_double(
-          "round_slack_m", [](S& s) -> double& { return s.corridor.round_slack_m; },
+          "round_slack_m", &O::round_slack_m,
           "a corridor just ahead held against the robot (the other way, or exclusively) is "
           "driven round when that costs at most this many metres more (0: never)")
       .declare_bool(
-          "stall_from_corridors", [](S& s) -> bool& { return s.corridor.stall_from_corridors; },
+          "stall_from_corridors", &O::stall_from_corridors,
           "deferral's stall timeout is at least the longest drive through a through corridor "
           "(waiting for a convoy to clear a row is no stall)")
       .declare_bool(
-          "outside_yields", [](S& s) -> bool& { return s.corridor.outside_yields; },
+          "outside_yields", &O::outside_yields,
           "in a cycle of waiting between a robot in a corridor and robots on wide places outside "
           "it, those outside step aside (false: the one inside may step deeper in)")
       .declare_double(
-          "horizon_s", [](S& s) -> double& { return s.corridor.horizon_s; },
+          "horizon_s", &O::horizon_s,
           "time window (s): robots reserve their way and ask for corridors only as far as they "
-          "drive within it (0: the whole free way)")
-      .include(planning::deferral_declarations(),
-               [](S& s) -> planning::DeferralParams& { return s.deferral; });
-  return planning::declare_planner<S>(
+          "drive within it (0: the whole free way)");
+  return planning::declare_deferring_planner(
       "corridor", "Corridor",
       "corridors granted as directed blocks (convoys, dead ends one at a time) with a "
       "Banker's safety check before every grant and stop (beyond the paper; prioritised "
       "assignment as in paper Alg. PrioritisedPlanner)",
-      p, [](const S& s) -> std::unique_ptr<planning::Planner> {
-        return std::make_unique<CorridorPlanner>(s.corridor, s.deferral);
+      p, planning::registry_deferral_defaults(), [](const O& o, const planning::DeferralParams& d) {
+        return std::make_unique<CorridorPlanner>(o, d);
       });
 }
 

@@ -175,35 +175,26 @@ planning::DeferralParams fragment_deferral_defaults() {
   return d;
 }
 
-struct FragmentSettings {
-  FragmentOptions fragment;
-  planning::DeferralParams deferral = fragment_deferral_defaults();
-};
-
 template <FragmentMetric M>
 planning::PlannerInfo fragment_info(const char* name, const char* label, const char* what) {
-  using S = FragmentSettings;
-  S defaults;
-  defaults.fragment.metric = M;
-  planning::ParamDeclarations<S> params(defaults);
+  FragmentOptions defaults;
+  defaults.metric = M;
+  planning::ParamDeclarations<FragmentOptions> params(defaults);
   params
       .template declare_choice<bool>(
-          "own_goal", [](S& s) -> bool& { return s.fragment.own_goal_owned; },
-          {{"critical", false}, {"owned", true}},
+          "own_goal", &FragmentOptions::own_goal_owned, {{"critical", false}, {"owned", true}},
           "a robot's own goal: a critical point like any other (paper) or owned by that robot")
       .template declare_choice<PassRule>(
-          "pass", [](S& s) -> PassRule& { return s.fragment.pass; },
+          "pass", &FragmentOptions::pass,
           {{"none", PassRule::kNone},
            {"corridor", PassRule::kCorridor},
            {"route", PassRule::kRoute}},
           "after winning a critical point a robot may take later unclaimed ones: not at all "
-          "(paper), to the end of that corridor, or along its whole route (earlier code)")
-      .include(planning::deferral_declarations(),
-               [](S& s) -> planning::DeferralParams& { return s.deferral; });
-  return planning::declare_planner<S>(
-      name, label, what, params,
-      [name = std::string(name)](const S& s) -> std::unique_ptr<planning::Planner> {
-        return std::make_unique<FragmentPlanner>(name, s.fragment, s.deferral);
+          "(paper), to the end of that corridor, or along its whole route (earlier code)");
+  return planning::declare_deferring_planner(
+      name, label, what, params, fragment_deferral_defaults(),
+      [name = std::string(name)](const FragmentOptions& o, const planning::DeferralParams& d) {
+        return std::make_unique<FragmentPlanner>(name, o, d);
       });
 }
 

@@ -428,30 +428,24 @@ void PbsPlanner::Search::run(PbsPlanner& planner, const planning::PlanningContex
 }
 
 planning::PlannerInfo pbs_planner_info() {
-  struct Settings {
-    PbsParams pbs;
-    planning::DeferralParams deferral = planning::registry_deferral_defaults();
-  };
-  planning::ParamDeclarations<Settings> params;
+  planning::ParamDeclarations<PbsParams> params;
   params
       .declare_int(
-          "max_attempts", [](Settings& s) -> int& { return s.pbs.max_attempts; },
+          "max_attempts", &PbsParams::max_attempts,
           "rule sets tested per planning instance; see docs/planners.md for the measurement "
           "behind the default",
           1)
       .declare_choice<PbsSearch>(
-          "search", [](Settings& s) -> PbsSearch& { return s.pbs.search; },
-          {{"fifo", PbsSearch::kFifo}, {"lifo", PbsSearch::kLifo}},
+          "search", &PbsParams::search, {{"fifo", PbsSearch::kFifo}, {"lifo", PbsSearch::kLifo}},
           "order of testing queued rule sets: fifo (breadth-first, the paper's algorithm) or lifo "
-          "(depth-first, the paper's prose and Ma et al.)")
-      .include(planning::deferral_declarations(),
-               [](Settings& s) -> planning::DeferralParams& { return s.deferral; });
-  return planning::declare_planner<Settings>(
+          "(depth-first, the paper's prose and Ma et al.)");
+  return planning::declare_deferring_planner(
       "pbs", "PBS",
       "priority-based search over pairwise rules, first-in first-out (paper Alg. PBSPlanner, "
       "after Ma et al. 2019)",
-      params, [](const Settings& s) -> std::unique_ptr<planning::Planner> {
-        return std::make_unique<PbsPlanner>(s.pbs, s.deferral);
+      params, planning::registry_deferral_defaults(),
+      [](const PbsParams& o, const planning::DeferralParams& d) {
+        return std::make_unique<PbsPlanner>(o, d);
       });
 }
 

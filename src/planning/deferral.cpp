@@ -10,51 +10,47 @@ const ParamDeclarations<DeferralParams>& deferral_declarations() {
   using P = DeferralParams;
   static const ParamDeclarations<P> d = [] {
     ParamDeclarations<P> t;
-    t.declare_bool(
-        "deferral", [](P& p) -> bool& { return p.enabled; },
-        "detect deadlocks and move a robot aside (spatial deferral)");
+    t.declare_bool("deferral", &P::enabled,
+                   "detect deadlocks and move a robot aside (spatial deferral)");
+    t.declare_double("cycle_confirm_s", &P::cycle_confirm_s,
+                     "s a wait-for cycle of idle robots must last to count as a deadlock");
+    t.declare_double("stall_timeout_s", &P::stall_timeout_s,
+                     "s a robot may stand behind an idle robot before that counts as a deadlock");
+    t.declare_double("hold_max_s", &P::hold_max_s,
+                     "s at most a deferred robot holds its side node");
     t.declare_double(
-        "cycle_confirm_s", [](P& p) -> double& { return p.cycle_confirm_s; },
-        "s a wait-for cycle of idle robots must last to count as a deadlock");
-    t.declare_double(
-        "stall_timeout_s", [](P& p) -> double& { return p.stall_timeout_s; },
-        "s a robot may stand behind an idle robot before that counts as a deadlock");
-    t.declare_double(
-        "hold_max_s", [](P& p) -> double& { return p.hold_max_s; },
-        "s at most a deferred robot holds its side node");
-    t.declare_double(
-        "defer_memory_s", [](P& p) -> double& { return p.memory_s; },
+        "defer_memory_s", &P::memory_s,
         "s a deferral is remembered: the robot is not sent back to the node it was sent from");
     t.declare_bool(
-        "defer_root_blocker", [](P& p) -> bool& { return p.root_blocker; },
+        "defer_root_blocker", &P::root_blocker,
         "send aside the robot whose move frees the most waiting robots (false: the one with the "
         "nearest side node)");
     t.declare_bool(
-        "defer_never_deeper", [](P& p) -> bool& { return p.never_deeper; },
+        "defer_never_deeper", &P::never_deeper,
         "never send a robot deeper into the dead-end row it stands in, unless its goal lies there");
     t.declare_bool(
-        "defer_off_all_ways", [](P& p) -> bool& { return p.keep_off_all_ways; },
+        "defer_off_all_ways", &P::keep_off_all_ways,
         "a robot sent aside never parks on any waiting robot's way (false: if it must, only off "
         "the deadlocked robots' ways)");
     t.declare_bool(
-        "defer_waited_first", [](P& p) -> bool& { return p.waited_first; },
+        "defer_waited_first", &P::waited_first,
         "send aside a robot nobody waits for only when no robot waited for can go, and never "
         "deeper into its own dead-end row");
     t.declare_bool(
-        "hold_row_mouth", [](P& p) -> bool& { return p.hold_row_mouth; },
+        "hold_row_mouth", &P::hold_row_mouth,
         "a robot may not enter a dead-end row while a robot inside must come out past it: it "
         "waits short of that robot's way, or is sent aside off it");
     t.declare_bool(
-        "hold_single_track", [](P& p) -> bool& { return p.hold_single_track; },
+        "hold_single_track", &P::hold_single_track,
         "the row-mouth hold on every single-track stretch (through rows, headland stretches), "
         "not only dead-end rows");
     t.declare_double(
-        "priority_age_s", [](P& p) -> double& { return p.priority_age_s; },
+        "priority_age_s", &P::priority_age_s,
         "s: the robot with the oldest task, once older than this, is planned first with its way "
         "reserved (0: off)",
         0.0);
     t.declare_bool(
-        "reserve_way", [](P& p) -> bool& { return p.reserve_way; },
+        "reserve_way", &P::reserve_way,
         "a prioritised robot whose way is held reserves the free rest of it while it waits");
     return t;
   }();

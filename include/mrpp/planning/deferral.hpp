@@ -35,7 +35,9 @@
 // task is done.
 
 #include <functional>
+#include <memory>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -82,6 +84,29 @@ const ParamDeclarations<DeferralParams>& deferral_declarations();
 /// `reserve_way` off (measured on Clock House, it doubles PP's runs that end with a robot stuck;
 /// docs/planners.md).
 DeferralParams registry_deferral_defaults();
+
+/// The settings of a planner that resolves deadlocks by deferral: its own options, then the
+/// deferral parameters.
+template <class Options>
+struct DeferringSettings {
+  Options options;
+  DeferralParams deferral;
+};
+
+/// A registry entry for a planner whose parameters are its options' declarations (defaults
+/// from them) followed by the deferral parameters (defaults `deferral`), and whose factory
+/// `make(options, deferral)` builds it from both.
+template <class Options, class Make>
+PlannerInfo declare_deferring_planner(std::string name, std::string label, std::string description,
+                                      const ParamDeclarations<Options>& options,
+                                      DeferralParams deferral, Make make) {
+  using S = DeferringSettings<Options>;
+  ParamDeclarations<S> params(S{options.defaults(), deferral});
+  params.include(options, &S::options).include(deferral_declarations(), &S::deferral);
+  return declare_planner<S>(
+      std::move(name), std::move(label), std::move(description), params,
+      [make](const S& s) -> std::unique_ptr<Planner> { return make(s.options, s.deferral); });
+}
 
 /// What deferral decides at one instance, for the planner to build on.
 struct DeferralResult {

@@ -181,7 +181,8 @@ std::string param_text(bool v);
 
 /// The parameters of one planner, declared once, over its settings type S: each declaration
 /// names the field of S it sets; the defaults are the fields of the settings given at
-/// construction.
+/// construction. A field is most simply a pointer to a member of S (`&S::hold_out`); a lambda
+/// returning a reference reaches deeper.
 template <class S>
 class ParamDeclarations {
  public:
@@ -245,6 +246,9 @@ class ParamDeclarations {
     }
     return *this;
   }
+
+  /// The settings the defaults are read from.
+  const S& defaults() const { return defaults_; }
 
   /// The specs, each with its default as text.
   std::vector<ParamSpec> specs() const {
