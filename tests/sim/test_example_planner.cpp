@@ -55,11 +55,9 @@ planning::PlannerInfo example_planner_info() {
   using S = ExampleSettings;
   planning::ParamDeclarations<S> params;
   params
-      .declare_int(
-          "max_routed", [](S& s) -> int& { return s.max_routed; },
-          "robots given a route per planning instance (0: all)", 0)
-      .include(planning::deferral_declarations(),
-               [](S& s) -> planning::DeferralParams& { return s.deferral; });
+      .declare_int("max_routed", &S::max_routed,
+                   "robots given a route per planning instance (0: all)", 0)
+      .include(planning::deferral_declarations(), &S::deferral);
   return planning::declare_planner<S>(
       "example-id-order", "Example (id order)",
       "prioritised planning in robot id order (the docs' worked example; paper Alg. "
