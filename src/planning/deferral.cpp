@@ -77,8 +77,8 @@ void DeferralResolver::index_dead_ends(const map::Map& m) {
     for (NodeId v : c.nodes) corridor_of_[v] = static_cast<int>(ci);
     // A corridor bounded by its own node at one end (and a branching node at the other) is a
     // dead-end row; the branching end is its mouth.
-    const bool dead_a = c.end_a == c.nodes.front() && m.undirected_degree(c.end_a) <= 1;
-    const bool dead_b = c.end_b == c.nodes.back() && m.undirected_degree(c.end_b) <= 1;
+    const bool dead_a = c.dead_at_a() && m.undirected_degree(c.end_a) <= 1;
+    const bool dead_b = c.dead_at_b() && m.undirected_degree(c.end_b) <= 1;
     if (dead_a == dead_b) continue;  // a through corridor, a loop, or the whole map one chain
     corridor_dead_[ci] = 1;
     const int row = rows++;

@@ -48,6 +48,12 @@ struct Corridor {
   NodeId end_a = kNoNode;
   NodeId end_b = kNoNode;
   double length = 0.0;  ///< metres, along the chain between end_a and end_b
+
+  /// The chain ends in a dead end on its `end_a` (`end_b`) side: the bound is its own end node.
+  bool dead_at_a() const { return end_a == nodes.front(); }
+  bool dead_at_b() const { return end_b == nodes.back(); }
+  /// A dead-end row: a dead end on exactly one side, entered and left through the other.
+  bool dead_end_row() const { return dead_at_a() != dead_at_b(); }
 };
 
 /// An out-edge as route search reads it: the fields of the hot loop, packed together in

@@ -110,8 +110,8 @@ void CorridorAdmission::place_held(const planning::PlanningContext& ctx, bool ho
     places_ = HoldPlaces(m);
     deeper_.assign(m.node_count(), -1);
     for (const map::Corridor& k : m.corridors()) {
-      const bool dead_a = k.end_a == k.nodes.front(), dead_b = k.end_b == k.nodes.back();
-      if (dead_a == dead_b) continue;
+      if (!k.dead_end_row()) continue;
+      const bool dead_b = k.dead_at_b();
       for (std::size_t i = 0; i + 1 < k.nodes.size(); ++i) {
         if (dead_b)
           deeper_[k.nodes[i]] = static_cast<int>(k.nodes[i + 1]);
@@ -161,12 +161,12 @@ int CorridorAdmission::derived_cap(const map::Map& m) {
   // ends are not metered.
   int dead_ends = 0;
   for (const map::Corridor& k : m.corridors())
-    if ((k.end_a == k.nodes.front()) != (k.end_b == k.nodes.back())) ++dead_ends;
+    if (k.dead_end_row()) ++dead_ends;
   // Metered only where dead-end rows hold most of the map (not, say, the odd spur off a farm
   // of open rows: there a small cap starves the open rows).
   std::size_t in_dead_ends = 0;
   for (const map::Corridor& k : m.corridors())
-    if ((k.end_a == k.nodes.front()) != (k.end_b == k.nodes.back())) in_dead_ends += k.nodes.size();
+    if (k.dead_end_row()) in_dead_ends += k.nodes.size();
   if (dead_ends == 0 || 2 * in_dead_ends < m.node_count()) return -1;
   return std::max(2, dead_ends);
 }

@@ -9,8 +9,8 @@ HoldPlaces::HoldPlaces(const map::Map& m)
   std::vector<char> in_corridor(m.node_count(), 0), mouth(m.node_count(), 0);
   for (const map::Corridor& k : m.corridors()) {
     for (NodeId v : k.nodes) in_corridor[v] = 1;
-    const bool dead_a = k.end_a == k.nodes.front(), dead_b = k.end_b == k.nodes.back();
-    if (dead_a == dead_b) continue;
+    if (!k.dead_end_row()) continue;
+    const bool dead_b = k.dead_at_b();
     for (NodeId v : k.nodes) dead_[v] = 1;
     // The mouth: the branching node the row hangs off.
     const NodeId at = dead_b ? k.end_a : k.end_b;

@@ -21,8 +21,7 @@ CorridorTable::CorridorTable(const map::Map& m, bool share_dead_ends) : map_(&m)
       corridor_[k.nodes[i]] = static_cast<int>(c);
       index_[k.nodes[i]] = static_cast<int>(i);
     }
-    const bool dead_a = k.end_a == k.nodes.front();
-    const bool dead_b = k.end_b == k.nodes.back();
+    const bool dead_a = k.dead_at_a(), dead_b = k.dead_at_b();
     // Dead ends (entered and left by the same end) and loops off one node cannot be shared by
     // robots going different ways, and "the same way" has no meaning there: one robot at a time.
     exclusive_[c] = dead_a || dead_b || k.end_a == k.end_b;

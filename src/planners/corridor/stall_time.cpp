@@ -29,7 +29,7 @@ double longest_through_corridor_drive_s(const map::Map& m) {
   double longest = 0.0;
   for (const map::Corridor& k : m.corridors()) {
     // Dead ends (entered and left by one end) and loops hold no convoys going through.
-    const bool dead = k.end_a == k.nodes.front() || k.end_b == k.nodes.back();
+    const bool dead = k.dead_at_a() || k.dead_at_b();
     if (dead || k.end_a == k.end_b || k.end_a == kNoNode || k.end_b == kNoNode) continue;
     double t = edge_time(m, k.end_a, k.nodes.front()) + edge_time(m, k.nodes.back(), k.end_b);
     for (std::size_t i = 0; i + 1 < k.nodes.size(); ++i)
