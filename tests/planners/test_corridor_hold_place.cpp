@@ -6,27 +6,15 @@
 //  3. A wide place on an admitted robot's way is not used: the robot packs deeper in its row.
 #include <gtest/gtest.h>
 
-#include <deque>
-#include <string>
-#include <vector>
-
-#include "mrpp/map/map.hpp"
 #include "mrpp/planners/corridor_admission.hpp"
 #include "mrpp/planners/corridor_hold_place.hpp"
-#include "mrpp/planning/planner.hpp"
-#include "mrpp/routing/permissions.hpp"
-#include "support/ascii_map.hpp"
-#include "support/graph_paths.hpp"
+#include "support/admission_scene.hpp"
 
 namespace {
 
 using mrpp::kNoNode;
-using mrpp::NodeId;
-using mrpp::RobotId;
-using mrpp::map::Map;
 using mrpp::planners::CorridorAdmission;
 using mrpp::planners::HoldPlaces;
-using mrpp::planning::RobotView;
 
 // Two headland lanes a and b joined at both ends and at a2-b2 (a ladder); r1-r2 is a dead-end
 // row off b2. Branching nodes: a2 (degree 3) and b2 (degree 4, the row's mouth).
@@ -39,39 +27,13 @@ constexpr const char* kFarm =
     "      |\n"
     "      r2\n";
 
-struct Farm {
-  Map m = mrpp::test::ascii_map("hold", kFarm);
-  mrpp::routing::EdgePermissions perms = mrpp::routing::EdgePermissions::all(m);
-  mrpp::routing::RobotProfile profile{};
-  std::deque<std::string> names;
-  std::vector<RobotView> robots;
-  std::vector<std::vector<NodeId>> ways;
-
-  void add(const std::string& at, const std::string& goal, double since) {
-    names.push_back("robot" + std::to_string(robots.size()));
-    RobotView r;
-    r.id = static_cast<RobotId>(robots.size());
-    r.name = &names.back();
-    r.profile = &profile;
-    r.permissions = &perms;
-    r.at = m.node_id(at);
-    r.goal = m.node_id(goal);
-    r.task_start_time = since;
-    robots.push_back(r);
-    ways.emplace_back();
-  }
-  CorridorAdmission::Way way() {
-    return [this](const RobotView& r) {
-      ways[r.id] = mrpp::test::bfs_path(m, r.at, r.goal);
-      return std::span<const NodeId>(ways[r.id]);
-    };
-  }
-  NodeId id(const std::string& n) const { return m.node_id(n); }
+struct Farm : mrpp::test::AdmissionScene {
+  Farm() : AdmissionScene(kFarm) {}
 };
 
 TEST(CorridorHoldPlace, WidePlacesAreBranchingNodesOffTheRowMouths) {
   Farm f;
-  HoldPlaces p(f.m);
+  HoldPlaces p(f.map());
   EXPECT_TRUE(p.wide(f.id("a2")));
   EXPECT_FALSE(p.wide(f.id("b2")));  // the row's mouth
   for (const char* v : {"a1", "a3", "b1", "b3", "r1", "r2"}) EXPECT_FALSE(p.wide(f.id(v))) << v;
@@ -85,13 +47,13 @@ TEST(CorridorHoldPlace, AHeldRobotInARowWaitsAtAFreeWidePlace) {
   f.add("a3", "b3", 0.0);    // robot 0: the oldest, free to go, its way a3-b3
   f.add("r2", "a1", 100.0);  // robot 1: held (cap 1) deep in the row
   CorridorAdmission out;
-  out.update({&f.m, 200.0, f.robots}, 1, f.way(), 600.0, true, true);
+  out.update(f.ctx(200.0), 1, f.way(), 600.0, true, true);
   ASSERT_TRUE(out.admitted(0));
   ASSERT_TRUE(out.held(1));
   EXPECT_EQ(out.hold_at(1), f.id("a2"));  // past the mouth b2, which it must not block
   // Without hold_out it stays where it is, already the deepest in its row.
   CorridorAdmission in_row;
-  in_row.update({&f.m, 200.0, f.robots}, 1, f.way(), 600.0, true, false);
+  in_row.update(f.ctx(200.0), 1, f.way(), 600.0, true, false);
   ASSERT_TRUE(in_row.held(1));
   EXPECT_EQ(in_row.hold_at(1), kNoNode);
 }
@@ -101,7 +63,7 @@ TEST(CorridorHoldPlace, AWidePlaceOnAnAdmittedWayIsNotUsed) {
   f.add("a1", "a3", 0.0);    // robot 0: admitted, its way passes a2, the only wide place
   f.add("r1", "b1", 100.0);  // robot 1: held at the row's front, r2 free behind it
   CorridorAdmission a;
-  a.update({&f.m, 200.0, f.robots}, 1, f.way(), 600.0, true, true);
+  a.update(f.ctx(200.0), 1, f.way(), 600.0, true, true);
   ASSERT_TRUE(a.admitted(0));
   ASSERT_TRUE(a.held(1));
   EXPECT_EQ(a.hold_at(1), f.id("r2"));  // no wide place free: packs deeper, as before

@@ -8,7 +8,6 @@
 //  4. The derived cap: one robot per dead-end row.
 #include <gtest/gtest.h>
 
-#include <deque>
 #include <string>
 #include <vector>
 
@@ -16,17 +15,14 @@
 #include "mrpp/planners/corridor_admission.hpp"
 #include "mrpp/planners/corridor_admission_order.hpp"
 #include "mrpp/planning/planner.hpp"
-#include "mrpp/routing/permissions.hpp"
+#include "support/admission_scene.hpp"
 #include "support/ascii_map.hpp"
-#include "support/graph_paths.hpp"
 
 namespace {
 
-using mrpp::NodeId;
 using mrpp::RobotId;
 using mrpp::map::Map;
 using mrpp::planners::CorridorAdmission;
-using mrpp::planning::RobotView;
 
 // A single-track headland h1..h4; r1-r2-r3 is a dead-end row off h1, s1 a spur off h2, q1 one
 // off h4.
@@ -39,77 +35,47 @@ constexpr const char* kFarm =
     "|\n"
     "r3\n";
 
-struct Farm {
-  Map m = mrpp::test::ascii_map("liveness", kFarm);
-  mrpp::routing::EdgePermissions perms = mrpp::routing::EdgePermissions::all(m);
-  mrpp::routing::RobotProfile profile{};
-  std::deque<std::string> names;
-  std::vector<RobotView> robots;
-  std::vector<std::vector<NodeId>> ways;
-
-  // A robot standing at `at` with a task to `goal` given at `since`.
-  void add(const std::string& at, const std::string& goal, double since) {
-    names.push_back("robot" + std::to_string(robots.size()));
-    RobotView r;
-    r.id = static_cast<RobotId>(robots.size());
-    r.name = &names.back();
-    r.profile = &profile;
-    r.permissions = &perms;
-    r.at = m.node_id(at);
-    r.goal = m.node_id(goal);
-    r.task_start_time = since;
-    robots.push_back(r);
-    ways.emplace_back();
-  }
-  CorridorAdmission::Way way() {
-    return [this](const RobotView& r) {
-      ways[r.id] = mrpp::test::bfs_path(m, r.at, r.goal);
-      return std::span<const NodeId>(ways[r.id]);
-    };
+// Deep in the row r stands the oldest task (robot 0 at r3); in front of it a younger one
+// (robot 1 at r2), on robot 0's way out.
+struct PackedRow : mrpp::test::AdmissionScene {
+  PackedRow() : AdmissionScene(kFarm) {
+    add("r3", "h3", 0.0);
+    add("r2", "h3", 100.0);
   }
 };
 
-// Deep in the row r stands the oldest task (robot 0 at r3); in front of it a younger one
-// (robot 1 at r2), on robot 0's way out.
-Farm packed_row() {
-  Farm f;
-  f.add("r3", "h3", 0.0);
-  f.add("r2", "h3", 100.0);
-  return f;
-}
-
 TEST(CorridorLiveness, TheRobotThatCanGoAloneGoesFirst) {
-  Farm f = packed_row();
+  PackedRow f;
   CorridorAdmission a;
-  a.update({&f.m, 200.0, f.robots}, 1, f.way(), 600.0);
+  a.update(f.ctx(200.0), 1, f.way(), 600.0);
   EXPECT_TRUE(a.admitted(1));  // nothing on its way
   EXPECT_TRUE(a.held(0));      // would have brought robot 1 along, over the cap
   EXPECT_EQ(a.admitted_count(), 1u);
   // Strict age order (limit 0) lets the oldest go and robot 1 with it, in its way.
   CorridorAdmission strict;
-  strict.update({&f.m, 200.0, f.robots}, 1, f.way(), 0.0);
+  strict.update(f.ctx(200.0), 1, f.way(), 0.0);
   EXPECT_TRUE(strict.admitted(0));
   EXPECT_TRUE(strict.admitted(1));
   EXPECT_EQ(strict.admitted_count(), 2u);
 }
 
 TEST(CorridorLiveness, ATaskHeldPastTheAgeLimitGoesFirst) {
-  Farm f = packed_row();
+  PackedRow f;
   CorridorAdmission a;
-  a.update({&f.m, 599.0, f.robots}, 1, f.way(), 600.0);
+  a.update(f.ctx(599.0), 1, f.way(), 600.0);
   EXPECT_TRUE(a.held(0));
   CorridorAdmission aged;
-  aged.update({&f.m, 600.0, f.robots}, 1, f.way(), 600.0);
+  aged.update(f.ctx(600.0), 1, f.way(), 600.0);
   EXPECT_TRUE(aged.admitted(0));
   EXPECT_TRUE(aged.admitted(1));  // in its way
 }
 
 TEST(CorridorLiveness, TheCapCountsRobotsInTheWay) {
-  Farm f = packed_row();
+  PackedRow f;
   f.add("s1", "h1", 150.0);  // robot 2: free to go
   f.add("q1", "h3", 160.0);  // robot 3: free to go
   CorridorAdmission counted;
-  counted.update({&f.m, 700.0, f.robots}, 3, f.way(), 600.0, true);
+  counted.update(f.ctx(700.0), 3, f.way(), 600.0, true);
   // Robot 0 (aged) and robot 1 in its way, then robot 2: three pursue tasks.
   EXPECT_TRUE(counted.admitted(0));
   EXPECT_TRUE(counted.admitted(1));
@@ -118,19 +84,19 @@ TEST(CorridorLiveness, TheCapCountsRobotsInTheWay) {
   EXPECT_EQ(counted.admitted_count(), 3u);
   // Counting only those admitted by the order, robot 3 comes in too.
   CorridorAdmission by_order;
-  by_order.update({&f.m, 700.0, f.robots}, 3, f.way(), 600.0, false);
+  by_order.update(f.ctx(700.0), 3, f.way(), 600.0, false);
   EXPECT_TRUE(by_order.admitted(3));
   EXPECT_EQ(by_order.admitted_count(), 4u);
 }
 
 TEST(CorridorLiveness, TwoAreAdmittedByTheOrderWhateverStandsInTheWay) {
-  Farm f = packed_row();
+  PackedRow f;
   f.add("s1", "h1", 150.0);
   f.add("q1", "h3", 160.0);
   CorridorAdmission a;
   // Cap 2 is full with robot 0 and robot 1 in its way; robot 2 is let go all the same, so that
   // robots in the way can never keep every task behind them waiting.
-  a.update({&f.m, 700.0, f.robots}, 2, f.way(), 600.0, true);
+  a.update(f.ctx(700.0), 2, f.way(), 600.0, true);
   EXPECT_TRUE(a.admitted(0));
   EXPECT_TRUE(a.admitted(1));
   EXPECT_TRUE(a.admitted(2));
@@ -138,24 +104,21 @@ TEST(CorridorLiveness, TwoAreAdmittedByTheOrderWhateverStandsInTheWay) {
 }
 
 TEST(CorridorLiveness, NextToAdmitSkipsAdmittedRobots) {
-  Farm f = packed_row();
+  PackedRow f;
   f.add("s1", "h1", 150.0);
   std::vector<RobotId> waiting{0, 1, 2};
   std::vector<char> admitted{0, 1, 0};  // robot 1 already admitted: no longer a blocker
-  std::vector<RobotId> blocker(f.m.node_count(), mrpp::kNoRobot);
-  blocker[f.m.node_id("r3")] = 0;
-  blocker[f.m.node_id("r2")] = 1;
-  blocker[f.m.node_id("s1")] = 2;
-  EXPECT_EQ(mrpp::planners::next_to_admit({&f.m, 0.0, f.robots}, waiting, admitted, blocker,
-                                          f.way(), 600.0),
+  std::vector<RobotId> blocker(f.map().node_count(), mrpp::kNoRobot);
+  blocker[f.id("r3")] = 0;
+  blocker[f.id("r2")] = 1;
+  blocker[f.id("s1")] = 2;
+  EXPECT_EQ(mrpp::planners::next_to_admit(f.ctx(0.0), waiting, admitted, blocker, f.way(), 600.0),
             0u);
   admitted[1] = 0;  // robot 1 held in front of robot 0: robot 1 itself goes alone
-  EXPECT_EQ(mrpp::planners::next_to_admit({&f.m, 0.0, f.robots}, waiting, admitted, blocker,
-                                          f.way(), 600.0),
+  EXPECT_EQ(mrpp::planners::next_to_admit(f.ctx(0.0), waiting, admitted, blocker, f.way(), 600.0),
             1u);
   // Nobody waiting who is not admitted: none.
-  EXPECT_EQ(mrpp::planners::next_to_admit({&f.m, 0.0, f.robots}, waiting, {1, 1, 1}, blocker,
-                                          f.way(), 600.0),
+  EXPECT_EQ(mrpp::planners::next_to_admit(f.ctx(0.0), waiting, {1, 1, 1}, blocker, f.way(), 600.0),
             waiting.size());
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mrpp/map/map.hpp"
+#include "mrpp/planning/deferral.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
 #include "support/ascii_map.hpp"
