@@ -4,69 +4,21 @@
 
 #include <gtest/gtest.h>
 
-#include <deque>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mrpp/map/map.hpp"
 #include "mrpp/planners/corridor.hpp"
-#include "mrpp/planning/planner.hpp"
-#include "mrpp/routing/permissions.hpp"
 #include "support/ascii_map.hpp"
+#include "support/scene.hpp"
 
 namespace {
 
-using mrpp::kNoNode;
-using mrpp::NodeId;
-using mrpp::RobotId;
+using namespace mrpp::test::scene_names;  // NOLINT(google-build-using-namespace)
 using mrpp::planners::CorridorOptions;
 using mrpp::planners::CorridorPlanner;
-using mrpp::planning::DeferralParams;
-using mrpp::planning::Plan;
-using mrpp::planning::PlanningContext;
-using mrpp::planning::RobotView;
-using Names = std::vector<std::string>;
-
-class Scene {
- public:
-  explicit Scene(const std::string& picture)
-      : map_(mrpp::test::ascii_map("open corridor test", picture)),
-        perms_(mrpp::routing::EdgePermissions::all(map_)) {}
-  RobotId add(const std::string& name, const std::string& at, const std::string& goal,
-              double task_start) {
-    names_.push_back(name);
-    profiles_.push_back({});
-    RobotView v;
-    v.id = static_cast<RobotId>(robots_.size());
-    v.name = &names_.back();
-    v.profile = &profiles_.back();
-    v.permissions = &perms_;
-    v.at = map_.node_id(at);
-    v.goal = map_.node_id(goal);
-    v.task_start_time = task_start;
-    robots_.push_back(v);
-    return v.id;
-  }
-  void place(RobotId r, const std::string& at, const std::string& leaving) {
-    robots_[r].at = map_.node_id(at);
-    robots_[r].leaving = leaving.empty() ? kNoNode : map_.node_id(leaving);
-    robots_[r].planned_for_task = true;
-  }
-  PlanningContext ctx(double t) const { return {&map_, t, robots_}; }
-  Names names(const std::vector<NodeId>& nodes) const {
-    Names out;
-    for (NodeId n : nodes) out.push_back(map_.node(n).name);
-    return out;
-  }
-  const mrpp::map::Map& map() const { return map_; }
-
- private:
-  mrpp::map::Map map_;
-  mrpp::routing::EdgePermissions perms_;
-  std::deque<std::string> names_;
-  std::deque<mrpp::routing::RobotProfile> profiles_;
-  std::vector<RobotView> robots_;
-};
+using mrpp::test::Scene;
 
 // Two through rows side by side between the branching nodes a2 and b2: r1-r2 (a2 r1 r2 b2, 21 m)
 // and s1..s4 (a2 s1 ... s4 b2: 4 + 21 + 4 = 29 m, 8 m more; a line of the picture is 2 m); w1 and
@@ -87,8 +39,8 @@ w1-----a2-----r1-----r2-----b2-----e1
 TEST(CorridorRoundHeld, ARobotDrivesRoundARowHeldTheOtherWayWhenTheWayRoundIsShort) {
   for (const double slack : {20.0, 3.0}) {
     Scene s(kTwoRows);
-    const RobotId b = s.add("B", "r2", "r1", 0.0);
-    const RobotId a = s.add("A", "w1", "e1", 1.0);
+    const RobotId b = s.add({"B", "r2", "r1", "", 0.0});
+    const RobotId a = s.add({"A", "w1", "e1", "", 1.0});
     DeferralParams d;
     d.enabled = false;
     CorridorOptions o;
@@ -146,7 +98,7 @@ TEST(CorridorStallTime, ThePlannerRaisesTheStallTimeoutToTheLongestRowDrive) {
   };
   for (const Case& c : {Case{5.0, true, 29.0}, Case{100.0, true, 100.0}, Case{5.0, false, 5.0}}) {
     Scene s(kRowsAndDeadEnd);
-    s.add("A", "w1", "e4", 0.0);
+    s.add({"A", "w1", "e4", "", 0.0});
     DeferralParams d;
     d.stall_timeout_s = c.configured;
     CorridorOptions o;
@@ -184,8 +136,8 @@ TEST(CorridorOutsideYields, TheRobotOnTheWidePlaceStepsAsideNotTheOneInTheRow) {
        {Case{true, 0.0, {}, {"a2", "s1"}}, Case{false, 0.0, {"r2", "r3", "b2"}, {"a2", "r1"}},
         Case{true, 10.0, {"r2", "r3", "b2"}, {"a2", "r1"}}}) {
     Scene s(kMouth);
-    const RobotId b = s.add("B", "r2", "w1", 0.0);
-    const RobotId a = s.add("A", "a2", "r3", 1.0);
+    const RobotId b = s.add({"B", "r2", "w1", "", 0.0});
+    const RobotId a = s.add({"A", "a2", "r3", "", 1.0});
     DeferralParams d;
     d.enabled = false;
     CorridorOptions o;
