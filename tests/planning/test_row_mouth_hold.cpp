@@ -7,33 +7,21 @@
 // Distances: 5 m per headland column step (h0---h1), 4 m per row step (two lines); speed 1 m/s.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "mrpp/map/map.hpp"
 #include "mrpp/planners/fragment.hpp"
 #include "mrpp/planning/deferral.hpp"
 #include "mrpp/planning/plan_check.hpp"
-#include "mrpp/planning/planner.hpp"
-#include "mrpp/routing/permissions.hpp"
-#include "support/ascii_map.hpp"
+#include "support/scene.hpp"
 
 namespace {
 
-using mrpp::kNoNode;
-using mrpp::NodeId;
-using mrpp::RobotId;
+using namespace mrpp::test::scene_names;  // NOLINT(google-build-using-namespace)
 using mrpp::planners::FragmentMetric;
 using mrpp::planners::FragmentOptions;
 using mrpp::planners::FragmentPlanner;
-using mrpp::planning::DeferralParams;
-using mrpp::planning::Plan;
-using mrpp::planning::PlanningContext;
-using mrpp::planning::RobotView;
-using Names = std::vector<std::string>;
 
 // A single-track headland h0..h4 with a dead-end row d1..d4 off h2.
 const char* const kRow = R"(
@@ -48,45 +36,26 @@ h0---h1---h2---h3---h4
           d4
 )";
 
-/// Robots at rest on a hand-drawn map, each with a list of goals it is given one after the other;
-/// `step()` plans one instance and moves every robot one node along its path (all edges of the
-/// maps below are driven in one step of 5 s).
-class Farm {
+/// Robots at rest on a hand-drawn map (a Scene, tests/support/scene.hpp), each with a list of
+/// goals it is given one after the other; `step()` plans one instance and moves every robot one
+/// node along its path (all edges of the maps below are driven in one step of 5 s).
+class Farm : public mrpp::test::Scene {
  public:
-  explicit Farm(const std::string& picture)
-      : map_(mrpp::test::ascii_map("row-mouth hold test", picture)),
-        perms_(mrpp::routing::EdgePermissions::all(map_)) {}
+  using Scene::Scene;
 
   RobotId add(const std::string& name, const std::string& at, const Names& goals) {
-    names_.push_back(name);
-    profiles_.push_back({});
-    profiles_.back().speed = 1.0;
-    RobotView v;
-    v.id = static_cast<RobotId>(robots_.size());
-    v.name = &names_.back();
-    v.profile = &profiles_.back();
-    v.permissions = &perms_;
-    v.at = id(at);
-    robots_.push_back(v);
+    const RobotId r = Scene::add({.name = name, .at = at, .speed = 1.0});
     std::vector<NodeId> g;
     for (const std::string& n : goals) g.push_back(id(n));
     goals_.push_back(g);
     done_at_.push_back({});
-    next_goal(v.id);
-    return v.id;
+    next_goal(r);
+    return r;
   }
 
-  NodeId id(const std::string& n) const { return map_.node_id(n); }
-  std::string name(NodeId n) const { return n == kNoNode ? "-" : map_.node(n).name; }
-  Names names(const std::vector<NodeId>& nodes) const {
-    Names out;
-    for (NodeId n : nodes) out.push_back(name(n));
-    return out;
-  }
-  PlanningContext ctx() const { return {&map_, time_, robots_}; }
-  const RobotView& robot(RobotId r) const { return robots_[r]; }
+  PlanningContext ctx() const { return Scene::ctx(time_); }
   /// r has stood still since t (s).
-  void idle_since(RobotId r, double t) { robots_[r].idle_since = t; }
+  void idle_since(RobotId r, double t) { robot(r).idle_since = t; }
   void set_time(double t) { time_ = t; }
   /// When each of r's tasks was completed (s).
   const std::vector<double>& done_at(RobotId r) const { return done_at_[r]; }
@@ -98,7 +67,8 @@ class Farm {
     const auto bad = mrpp::planning::plan_violations(c, plan);
     EXPECT_TRUE(bad.empty()) << bad.front();
     time_ += 5.0;
-    for (RobotView& r : robots_) {
+    for (RobotId k = 0; k < robots().size(); ++k) {
+      RobotView& r = robot(k);
       const std::vector<NodeId>& p = plan.paths[r.id];
       if (p.size() >= 2) {
         r.at = p[1];
@@ -115,7 +85,7 @@ class Farm {
 
  private:
   void next_goal(RobotId r) {
-    RobotView& v = robots_[r];
+    RobotView& v = robot(r);
     const std::size_t k = done_at_[r].size();
     v.goal = k < goals_[r].size() ? goals_[r][k] : kNoNode;
     v.task_start_time = time_;
@@ -123,11 +93,6 @@ class Farm {
     v.idle_since = time_;
   }
 
-  mrpp::map::Map map_;
-  mrpp::routing::EdgePermissions perms_;
-  std::deque<std::string> names_;
-  std::deque<mrpp::routing::RobotProfile> profiles_;
-  std::vector<RobotView> robots_;
   std::vector<std::vector<NodeId>> goals_;
   std::vector<std::vector<double>> done_at_;
   double time_ = 0.0;
@@ -145,6 +110,13 @@ std::unique_ptr<FragmentPlanner> space_time(bool hold) {
   return std::make_unique<FragmentPlanner>("fragment-space-time", o, with_hold(hold));
 }
 
+// The trap's robots on kRow (below): A at d3 must come out to h0, B at h3 is given d2.
+struct Trap : Farm {
+  Trap() : Farm(kRow) {}
+  const RobotId a = add("A", "d3", {"h0"});
+  const RobotId b = add("B", "h3", {"d2"});
+};
+
 // The trap. A at d3 must come out to h0 (way d3 d2 d1 h2 h1 h0); B at h3 is given d2, in A's row.
 // FP space-time gives each shared node to whoever arrives first: A reaches d2 in 4 s and d1 in
 // 8 s (B: 13 s, 9 s), B reaches h2 in 5 s (A: 12 s). Without the hold both drive (A to d1, B to
@@ -154,17 +126,15 @@ std::unique_ptr<FragmentPlanner> space_time(bool hold) {
 TEST(RowMouthHold, NewcomerWaitsShortOfTheWayOut) {
   for (const bool hold : {false, true}) {
     SCOPED_TRACE(hold ? "hold on" : "hold off");
-    Farm f(kRow);
-    const RobotId a = f.add("A", "d3", {"h0"});
-    const RobotId b = f.add("B", "h3", {"d2"});
+    Trap f;
     auto fp = space_time(hold);
     const Plan p = f.step(*fp);
     if (hold) {
-      EXPECT_LT(p.paths[b].size(), 2u) << "B must not move towards the mouth";
-      EXPECT_EQ(f.names(p.paths[a]), (Names{"d3", "d2", "d1", "h2", "h1", "h0"}));
+      EXPECT_LT(p.paths[f.b].size(), 2u) << "B must not move towards the mouth";
+      EXPECT_EQ(f.names(p.paths[f.a]), (Names{"d3", "d2", "d1", "h2", "h1", "h0"}));
     } else {
-      EXPECT_EQ(f.names(p.paths[b]), (Names{"h3", "h2"}));  // the trap: B takes the mouth
-      EXPECT_EQ(f.names(p.paths[a]), (Names{"d3", "d2", "d1"}));
+      EXPECT_EQ(f.names(p.paths[f.b]), (Names{"h3", "h2"}));  // the trap: B takes the mouth
+      EXPECT_EQ(f.names(p.paths[f.a]), (Names{"d3", "d2", "d1"}));
     }
   }
 }
@@ -176,19 +146,17 @@ TEST(RowMouthHold, NewcomerWaitsShortOfTheWayOut) {
 TEST(RowMouthHold, RobotInsideComesOutFirst) {
   for (const bool hold : {false, true}) {
     SCOPED_TRACE(hold ? "hold on" : "hold off");
-    Farm f(kRow);
-    const RobotId a = f.add("A", "d3", {"h0"});
-    const RobotId b = f.add("B", "h3", {"d2"});
+    Trap f;
     auto fp = space_time(hold);
     int deadlocks = 0;
     for (int k = 0; k < 40; ++k) deadlocks += static_cast<int>(f.step(*fp).deadlocks.size());
-    ASSERT_EQ(f.done_at(a).size(), 1u);
-    ASSERT_EQ(f.done_at(b).size(), 1u);
+    ASSERT_EQ(f.done_at(f.a).size(), 1u);
+    ASSERT_EQ(f.done_at(f.b).size(), 1u);
     if (hold) {
-      EXPECT_EQ(f.done_at(a)[0], 25.0);
+      EXPECT_EQ(f.done_at(f.a)[0], 25.0);
       EXPECT_EQ(deadlocks, 0);
     } else {
-      EXPECT_GT(f.done_at(a)[0], 25.0);
+      EXPECT_GT(f.done_at(f.a)[0], 25.0);
       EXPECT_GT(deadlocks, 0);
     }
   }
