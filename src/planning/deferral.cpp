@@ -75,11 +75,10 @@ void DeferralResolver::index_dead_ends(const map::Map& m) {
   for (std::size_t ci = 0; ci < m.corridors().size(); ++ci) {
     const map::Corridor& c = m.corridors()[ci];
     for (NodeId v : c.nodes) corridor_of_[v] = static_cast<int>(ci);
-    // A corridor bounded by its own node at one end (and a branching node at the other) is a
-    // dead-end row; the branching end is its mouth.
-    const bool dead_a = c.dead_at_a() && m.undirected_degree(c.end_a) <= 1;
-    const bool dead_b = c.dead_at_b() && m.undirected_degree(c.end_b) <= 1;
-    if (dead_a == dead_b) continue;  // a through corridor, a loop, or the whole map one chain
+    // A dead-end row, but not a closed ring: it has no dead end to be deeper towards (the
+    // corridor planner's tables do count one as a row).
+    if (!c.dead_end_row() || c.ring()) continue;
+    const bool dead_b = c.dead_at_b();  // its mouth is end_a: nodes run from the mouth
     corridor_dead_[ci] = 1;
     const int row = rows++;
     for (std::size_t k = 0; k < c.nodes.size(); ++k) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,50 @@ TEST(MapModel, CorridorsAreChainsOfDegreeTwoOrLess) {
   EXPECT_EQ(s.dead_end_corridors, 1u);
   EXPECT_EQ(s.weak_components, 1u);
   EXPECT_DOUBLE_EQ(s.share_degree_le2, 6.0 / 7.0);  // all but h2
+}
+
+TEST(MapModel, ADeadEndRowsMouthIsItsBoundOnTheOpenSide) {
+  // Branching nodes h2 and h3 joined by two through corridors (h1-t1-t2 and h4), a dead-end row
+  // r1-r2 off h2, a one-node spur s1 off h3, and apart from them a ring (c1..c4).
+  //
+  //   h1---t1---t2---h3---s1   c1---c2
+  //   |              |         |    |
+  //   h2-------------h4        c4---c3
+  //   |
+  //   r1
+  //   |
+  //   r2
+  const Map m = ascii_map("rows",
+                          "h1---t1---t2---h3---s1   c1---c2\n"
+                          "|              |         |    |\n"
+                          "h2-------------h4        c4---c3\n"
+                          "|\n"
+                          "r1\n"
+                          "|\n"
+                          "r2\n");
+  const auto by_first = [&](const std::string& name) -> const mrpp::map::Corridor& {
+    const NodeId v = m.node_id(name);
+    for (const auto& c : m.corridors())
+      if (std::find(c.nodes.begin(), c.nodes.end(), v) != c.nodes.end()) return c;
+    throw std::runtime_error("no corridor holds " + name);
+  };
+  const auto& row = by_first("r1");
+  EXPECT_TRUE(row.dead_end_row());
+  EXPECT_FALSE(row.ring());
+  EXPECT_EQ(row.mouth(), m.node_id("h2"));
+  const auto& spur = by_first("s1");
+  EXPECT_TRUE(spur.dead_end_row());
+  EXPECT_EQ(spur.mouth(), m.node_id("h3"));
+  const auto& through = by_first("t1");
+  EXPECT_FALSE(through.dead_end_row());
+  EXPECT_EQ(through.mouth(), mrpp::kNoNode);
+  // The ring's bounds are its own first node at both ends: dead_end_row() holds, and its mouth
+  // is that node, but ring() tells it apart.
+  const auto& ring = by_first("c1");
+  EXPECT_TRUE(ring.ring());
+  EXPECT_TRUE(ring.dead_end_row());
+  EXPECT_EQ(ring.mouth(), ring.nodes.front());
+  EXPECT_FALSE(row.ring() || spur.ring() || through.ring());
 }
 
 TEST(MapModel, CrossingEdgesAreFoundAwayFromSharedEndpoints) {

@@ -54,6 +54,15 @@ struct Corridor {
   bool dead_at_b() const { return end_b == nodes.back(); }
   /// A dead-end row: a dead end on exactly one side, entered and left through the other.
   bool dead_end_row() const { return dead_at_a() != dead_at_b(); }
+  /// The bound a dead-end row is entered and left by (on its open side); kNoNode for a corridor
+  /// that is no dead-end row.
+  NodeId mouth() const {
+    if (!dead_end_row()) return kNoNode;
+    return dead_at_a() ? end_b : end_a;
+  }
+  /// A closed ring (a part of the map that is one cycle): bounded at both ends by its own first
+  /// node, so dead_at_a() and dead_end_row() hold although no node of it is a dead end.
+  bool ring() const { return end_a == end_b && end_a == nodes.front(); }
 };
 
 /// An out-edge as route search reads it: the fields of the hot loop, packed together in

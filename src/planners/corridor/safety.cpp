@@ -25,10 +25,9 @@ CorridorTable::CorridorTable(const map::Map& m, bool share_dead_ends) : map_(&m)
     // Dead ends (entered and left by the same end) and loops off one node cannot be shared by
     // robots going different ways, and "the same way" has no meaning there: one robot at a time.
     exclusive_[c] = dead_a || dead_b || k.end_a == k.end_b;
-    shared_[c] = share_dead_ends && dead_a != dead_b;
-    if (dead_a && !dead_b) mouth_[c] = k.end_b;
-    if (dead_b && !dead_a) mouth_[c] = k.end_a;
-    if (!dead_a && !dead_b && k.end_a == k.end_b) mouth_[c] = k.end_a;
+    shared_[c] = share_dead_ends && k.dead_end_row();
+    // A loop off one node is entered and left there too.
+    mouth_[c] = k.end_a == k.end_b ? k.end_a : k.mouth();
     label_[c] = m.node(k.nodes.front()).name + ".." + m.node(k.nodes.back()).name;
   }
 }

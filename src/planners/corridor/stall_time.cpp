@@ -9,19 +9,18 @@
 // Planner, open farms). So the timeout is at least the longest drive through a through corridor.
 
 #include <algorithm>
-#include <limits>
+#include <optional>
 
 #include "mrpp/planners/corridor.hpp"
 
 namespace mrpp::planners {
 
 namespace {
-// Seconds to drive u -> v at the edge's speed limit (the quickest such edge; 0 if none).
+// Seconds to drive u -> v at the edge's speed limit (0 if none; a map has at most one such edge
+// and every speed limit is positive, MapBuilder::build).
 double edge_time(const map::Map& m, NodeId u, NodeId v) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const map::Arc& a : m.arcs(u))
-    if (a.to == v && a.max_speed > 0) best = std::min(best, a.length / a.max_speed);
-  return best == std::numeric_limits<double>::infinity() ? 0.0 : best;
+  const std::optional<EdgeId> e = m.find_edge(u, v);
+  return e ? m.edge(*e).length / m.edge(*e).max_speed : 0.0;
 }
 }  // namespace
 
