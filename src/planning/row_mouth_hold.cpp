@@ -63,6 +63,10 @@ void DeferralResolver::hold_at_mouths(DeferralResult& out) {
   std::stable_sort(owners.begin(), owners.end(), [&](RobotId x, RobotId y) {
     return ctx.robots[x].task_start_time < ctx.robots[y].task_start_time;
   });
+  // Nodes an active robot's way enters as enters() reads them. No active robot's way enters a
+  // zone (it would not have been activated, nor would a zone it enters), so a new zone holds
+  // one exactly where it covers such a node: no need to walk every active way per candidate.
+  on_active_way_.resize(zone_owner_.size(), 0);
   std::vector<RobotId> active;
   for (RobotId a : owners) {
     if (enters(a).second != kNoRobot) continue;
@@ -74,7 +78,8 @@ void DeferralResolver::hold_at_mouths(DeferralResult& out) {
       zone_nodes_.push_back(way[i]);
     }
     const bool holds_active =
-        std::any_of(active.begin(), active.end(), [&](RobotId x) { return enters(x).second == a; });
+        std::any_of(zone_nodes_.begin() + static_cast<std::ptrdiff_t>(before), zone_nodes_.end(),
+                    [&](NodeId v) { return on_active_way_[v] != 0; });
     if (holds_active) {
       for (std::size_t i = before; i < zone_nodes_.size(); ++i)
         zone_owner_[zone_nodes_[i]] = kNoRobot;
@@ -82,7 +87,12 @@ void DeferralResolver::hold_at_mouths(DeferralResult& out) {
       continue;
     }
     active.push_back(a);
+    const int own = corridor_of_[ctx.robots[a].at];
+    for (std::size_t k = 1; k < way.size(); ++k)
+      if (own < 0 || corridor_of_[way[k]] != own) on_active_way_[way[k]] = 1;
   }
+  for (RobotId a : active)
+    for (NodeId v : desired_route(ctx.robots[a])) on_active_way_[v] = 0;
   if (active.empty()) return;
   std::vector<char> is_active(n, 0);
   for (RobotId a : active) is_active[a] = 1;

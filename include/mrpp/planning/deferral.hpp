@@ -230,6 +230,7 @@ class DeferralResolver {
   // Per instance, the row-mouth hold's scratch.
   std::vector<RobotId> zone_owner_;  // node -> the robot that must still drive it to come out
   std::vector<NodeId> zone_nodes_;   // the nodes set in zone_owner_
+  std::vector<char> on_active_way_;  // node -> an active zone owner's way enters it
   std::vector<RobotId> held_by_;     // robot -> the robot it was held for (kNoRobot: not held)
 };
 
