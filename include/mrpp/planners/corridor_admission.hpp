@@ -72,7 +72,6 @@ class CorridorAdmission {
   HoldPlaces places_;
   std::vector<RobotId> at_node_;  // per node: robot standing or arriving there
   const map::Map* dead_for_ = nullptr;
-  std::vector<int> deeper_;        // per node in a dead-end row: the next node deeper (-1: none)
   std::vector<NodeId> marked_;     // nodes set in on_way_
   std::vector<RobotId> frontier_;  // admitted robots whose ways are still to mark
   std::size_t count_ = 0;

@@ -14,7 +14,8 @@
 
 namespace mrpp::planners {
 
-/// Wide places of a map for held robots: branching nodes that are no dead-end row's mouth.
+/// Wide places of a map for held robots: branching nodes that are no dead-end row's mouth; and
+/// the dead-end rows themselves, each node's way deeper in (where a held robot packs in instead).
 class HoldPlaces {
  public:
   HoldPlaces() = default;
@@ -22,6 +23,8 @@ class HoldPlaces {
   bool wide(NodeId v) const { return v < wide_.size() && wide_[v] != 0; }
   /// Is v a node of a dead-end row?
   bool in_dead_end(NodeId v) const { return v < dead_.size() && dead_[v] != 0; }
+  /// The next node of v's dead-end row towards its dead end (kNoNode: none, or v in no row).
+  NodeId deeper(NodeId v) const { return v < deeper_.size() ? deeper_[v] : kNoNode; }
   /// The nearest wide place from `from` (breadth-first over nodes `free(v)` allows, at most
   /// `max_nodes` visited), kNoNode if none.
   template <class Free>
@@ -44,6 +47,7 @@ class HoldPlaces {
  private:
   const map::Map* map_ = nullptr;
   std::vector<char> wide_, dead_, mark_;
+  std::vector<NodeId> deeper_;
   std::vector<NodeId> seen_;
 };
 

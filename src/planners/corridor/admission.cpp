@@ -105,20 +105,8 @@ void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, co
 void CorridorAdmission::place_held(const planning::PlanningContext& ctx, bool hold_out) {
   const map::Map& m = *ctx.map;
   if (dead_for_ != &m) {
-    // Dead-end rows: each node's next node towards the dead end.
     dead_for_ = &m;
     places_ = HoldPlaces(m);
-    deeper_.assign(m.node_count(), -1);
-    for (const map::Corridor& k : m.corridors()) {
-      if (!k.dead_end_row()) continue;
-      const bool dead_b = k.dead_at_b();
-      for (std::size_t i = 0; i + 1 < k.nodes.size(); ++i) {
-        if (dead_b)
-          deeper_[k.nodes[i]] = static_cast<int>(k.nodes[i + 1]);
-        else
-          deeper_[k.nodes[i + 1]] = static_cast<int>(k.nodes[i]);
-      }
-    }
   }
   at_node_.assign(m.node_count(), kNoRobot);
   for (const planning::RobotView& r : ctx.robots) {
@@ -144,8 +132,7 @@ void CorridorAdmission::place_held(const planning::PlanningContext& ctx, bool ho
   for (const planning::RobotView& r : ctx.robots) {
     if (!held_[r.id] || r.moving() || hold_at_[r.id] != kNoNode) continue;
     NodeId v = r.at;
-    for (int d = deeper_[v]; d >= 0; d = deeper_[v]) {
-      const auto next = static_cast<NodeId>(d);
+    for (NodeId next = places_.deeper(v); next != kNoNode; next = places_.deeper(v)) {
       if (at_node_[next] != kNoRobot || on_way_[next]) break;
       v = next;
     }
