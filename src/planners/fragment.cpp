@@ -31,26 +31,15 @@ void FragmentPlanner::plan_core(const planning::PlanningContext& ctx, planning::
   fragments_ready_ = false;
 
   // FindRoutes: one global occupancy; each new or active robot routes on its filtered map.
-  // With each route, the prefix metric along it (what GetPriorities' distance_to_node /
-  // time_to_node compute), including what is left of the edge a moving robot is on, from the
-  // route's edge ids.
   const planning::Groups g = get_groups(ctx);
   std::vector<RobotId> routed;
+  edges_.resize(n);
   for (const auto* group : {&g.new_active, &g.active}) {
     for (RobotId a : *group) {
       auto route = route_for_active(ctx.robots[a], &held_by_others(a));
       if (!route) continue;  // passive: empty fragment, tries again next instance
-      const planning::RobotView& r = ctx.robots[a];
-      std::vector<double>& p = prefix_[a];
-      p.assign(route->nodes.size(), 0.0);
-      p[0] = opt_.metric == FragmentMetric::kTime ? r.remaining_time : r.remaining_length;
-      for (std::size_t i = 1; i < route->nodes.size(); ++i) {
-        const map::Edge& e = m.edge(route->edges[i - 1]);
-        p[i] = p[i - 1] + (opt_.metric == FragmentMetric::kTime
-                               ? routing::traversal_time(e, std::max(1e-6, r.speed()))
-                               : e.length);
-      }
       routes_[a] = std::move(route->nodes);
+      edges_[a] = std::move(route->edges);
       routed.push_back(a);
     }
   }
@@ -63,7 +52,31 @@ void FragmentPlanner::plan_core(const planning::PlanningContext& ctx, planning::
     }
   }
 
-  // GetCriticalPoints and, once per critical point, its owner (GetPriorities(...)[0]).
+  // GetCriticalPoints. The prefix metric (what GetPriorities' distance_to_node / time_to_node
+  // compute, including what is left of the edge a moving robot is on) is read only at critical
+  // points: it is summed along each route up to its last one, and not at all on a route without.
+  std::vector<std::uint32_t>& needed = prefix_needed_;
+  needed.assign(n, 0);
+  for (NodeId v : touched_) {
+    const auto& u = users_[v];
+    if (u.size() < 2) continue;
+    for (const Use& use : u) needed[use.robot] = std::max(needed[use.robot], use.index + 1);
+  }
+  for (RobotId a : routed) {
+    if (needed[a] == 0) continue;
+    const planning::RobotView& r = ctx.robots[a];
+    std::vector<double>& p = prefix_[a];
+    p.assign(needed[a], 0.0);
+    p[0] = opt_.metric == FragmentMetric::kTime ? r.remaining_time : r.remaining_length;
+    for (std::size_t i = 1; i < needed[a]; ++i) {
+      const map::Edge& e = m.edge(edges_[a][i - 1]);
+      p[i] = p[i - 1] + (opt_.metric == FragmentMetric::kTime
+                             ? routing::traversal_time(e, std::max(1e-6, r.speed()))
+                             : e.length);
+    }
+  }
+
+  // Once per critical point, its owner (GetPriorities(...)[0]).
   auto name_less = [&](RobotId x, RobotId y) { return *ctx.robots[x].name < *ctx.robots[y].name; };
   for (NodeId v : touched_) {
     const auto& u = users_[v];

@@ -66,8 +66,12 @@ class FragmentPlanner final : public planning::BasePlanner {
   std::string name_;
   FragmentOptions opt_;
   std::vector<std::vector<NodeId>> routes_;
-  std::vector<std::vector<double>> prefix_;  // per robot: metric to each route node
-  std::vector<std::vector<Use>> users_;      // per node: who routes through it
+  std::vector<std::vector<EdgeId>> edges_;  // per robot: its route's edges
+  // Per robot: the metric to each route node up to its last critical point (prefix_needed_ of
+  // them), not beyond: nothing reads it there.
+  std::vector<std::vector<double>> prefix_;
+  std::vector<std::uint32_t> prefix_needed_;
+  std::vector<std::vector<Use>> users_;  // per node: who routes through it
   std::vector<NodeId> touched_;
   std::vector<RobotId> owner_;  // per node (kNoRobot unless critical)
   routing::NodeSet claimed_;
