@@ -1,6 +1,7 @@
 // Incremental replanning is exact: every planner, with filtered searches repeated while none of
 // the nodes they read changed, gives the same plan at every instance as the same planner searching
-// every time (BasePlanner::set_incremental(false)), over random walks of crowded farms.
+// every time (BasePlanner::set_incremental(false)), over random walks of crowded farms and of
+// random maps (trees with chords: dead ends, branches, loops) with fleets of mixed speeds.
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 #include "mrpp/planning/base_planner.hpp"
 #include "mrpp/planning/planner.hpp"
 #include "mrpp/routing/permissions.hpp"
+#include "support/random_maps.hpp"
 
 namespace {
 
@@ -27,9 +29,10 @@ using mrpp::planning::RobotView;
 /// node another robot holds), with a new random goal on arrival.
 class World {
  public:
-  World(const mrpp::map::Map& m, std::size_t robots, unsigned seed)
+  /// `speeds`: each robot's speed is drawn from these (one speed: a uniform fleet).
+  World(const mrpp::map::Map& m, std::size_t robots, unsigned seed,
+        const std::vector<double>& speeds = {0.8})
       : map_(m), all_(mrpp::routing::EdgePermissions::all(m)), rng_(seed) {
-    profile_.speed = 0.8;
     std::vector<NodeId> nodes(m.node_count());
     for (NodeId v = 0; v < nodes.size(); ++v) nodes[v] = v;
     std::shuffle(nodes.begin(), nodes.end(), rng_);
@@ -38,7 +41,9 @@ class World {
       RobotView v;
       v.id = static_cast<RobotId>(i);
       v.name = &names_.back();
-      v.profile = &profile_;
+      profiles_.emplace_back();
+      profiles_.back().speed = speeds[rng_() % speeds.size()];
+      v.profile = &profiles_.back();
       v.permissions = &all_;
       v.at = nodes[i];
       v.goal = nodes[robots + i];
@@ -79,7 +84,7 @@ class World {
   }
   const mrpp::map::Map& map_;
   mrpp::routing::EdgePermissions all_;
-  mrpp::routing::RobotProfile profile_;
+  std::deque<mrpp::routing::RobotProfile> profiles_;
   std::deque<std::string> names_;
   std::vector<RobotView> views_;
   std::mt19937 rng_;
@@ -93,6 +98,22 @@ mrpp::map::Map farm(mrpp::map::RowEnds ends, std::size_t lanes) {
   p.row_ends = ends;
   p.headland_lanes = lanes;
   return mrpp::map::generate_polytunnel(p);
+}
+
+/// Plans `instances` instances of `world` with both planners, moving the world along the
+/// incremental plan; every plan must be the same.
+void expect_same_plans(World& world, mrpp::planning::BasePlanner& fast,
+                       mrpp::planning::BasePlanner& full, int instances, const std::string& what) {
+  for (int i = 0; i < instances; ++i) {
+    const auto ctx = world.context(10.0 + i);
+    const auto a = fast.plan(ctx);
+    const auto b = full.plan(ctx);
+    ASSERT_EQ(a.paths, b.paths) << what << " instance " << i;
+    ASSERT_EQ(a.critical, b.critical) << what << " instance " << i;
+    ASSERT_EQ(a.deferrals, b.deferrals) << what << " instance " << i;
+    ASSERT_EQ(a.prioritised, b.prioritised) << what << " instance " << i;
+    world.step(a);
+  }
 }
 
 std::unique_ptr<mrpp::planning::BasePlanner> make(const std::string& name, bool incremental) {
@@ -116,18 +137,11 @@ TEST(IncrementalReplanning, SamePlansAsSearchingEveryTimeForEveryPlanner) {
         auto fast = make(info.name, true);
         auto full = make(info.name, false);
         ASSERT_TRUE(fast && full) << info.name << " is not a BasePlanner";
-        for (int i = 0; i < 250; ++i) {
-          const auto ctx = world.context(10.0 + i);
-          const auto a = fast->plan(ctx);
-          const auto b = full->plan(ctx);
-          ++instances;
-          ASSERT_EQ(a.paths, b.paths)
-              << info.name << " farm " << f << " seed " << seed << " instance " << i;
-          ASSERT_EQ(a.critical, b.critical) << info.name << " instance " << i;
-          ASSERT_EQ(a.deferrals, b.deferrals) << info.name << " instance " << i;
-          ASSERT_EQ(a.prioritised, b.prioritised) << info.name << " instance " << i;
-          world.step(a);
-        }
+        expect_same_plans(
+            world, *fast, *full, 250,
+            info.name + " farm " + std::to_string(f) + " seed " + std::to_string(seed));
+        if (HasFatalFailure()) return;
+        instances += 250;
         repeated += fast->repeated_searches();
         EXPECT_EQ(full->repeated_searches(), 0u) << info.name;
       }
@@ -138,6 +152,35 @@ TEST(IncrementalReplanning, SamePlansAsSearchingEveryTimeForEveryPlanner) {
       EXPECT_GT(repeated, 5u) << info.name;
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(IncrementalReplanning, SamePlansAsSearchingEveryTimeOnRandomMapsAndFleets) {
+  // Random maps of 16-48 nodes, 3-10 robots of mixed speeds at random nodes with random goals,
+  // walked for 200 instances (robots half way along edges, waiting, arriving, new tasks).
+  std::mt19937 rng(2026);
+  std::size_t repeated = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const mrpp::map::Map m = mrpp::test::random_tree_map(rng, "random", 16, 48, 10);
+    const std::size_t robots = 3 + rng() % std::min<std::size_t>(8, m.node_count() / 3 - 2);
+    for (const auto& info : mrpp::planners::planner_registry()) {
+      World world(m, robots, static_cast<unsigned>(rng()), {0.5, 0.8, 1.2});
+      auto fast = make(info.name, true);
+      auto full = make(info.name, false);
+      ASSERT_TRUE(fast && full) << info.name << " is not a BasePlanner";
+      expect_same_plans(world, *fast, *full, 200,
+                        info.name + " trial " + std::to_string(trial) + " (" +
+                            std::to_string(m.node_count()) + " nodes, " + std::to_string(robots) +
+                            " robots)");
+      if (HasFatalFailure()) return;
+      if (info.name.rfind("fragment", 0) == 0) repeated += fast->repeated_searches();
+      EXPECT_EQ(full->repeated_searches(), 0u) << info.name;
+    }
+  }
+  EXPECT_GT(repeated, 5u);  // the incremental path really ran
 }
 
 }  // namespace
