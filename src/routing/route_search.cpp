@@ -265,8 +265,12 @@ std::optional<Route> RouteSearch::shortest(NodeId start, NodeId goal,
       if (!keep) continue;
       Label& lv = labels_[cur];
       if (lv.seen != generation_ || ng < lv.g) {
+        const double f = ng + h(cur);
+        // Above the bound a label is never popped before the goal (whose f is at most the
+        // bound), and any later label of the node costs more still: neither set nor queued.
+        if (bounded && f > prune_above) continue;
         lv = {ng, u, arc.to, prev, generation_};
-        push({ng + h(cur), ng, cur});
+        push({f, ng, cur});
       }
     }
   }
