@@ -28,6 +28,20 @@ const ParamDeclarations<DeferralParams>& deferral_declarations() {
     t.declare_bool(
         "defer_never_deeper", &P::never_deeper,
         "never send a robot deeper into the dead-end row it stands in, unless its goal lies there");
+    t.declare_choice<DeeperException>(
+        "defer_deeper_exception", &P::deeper_exception,
+        {{"none", DeeperException::kNone},
+         {"last-resort", DeeperException::kLastResort},
+         {"unheld", DeeperException::kUnheld},
+         {"last-resort-unheld", DeeperException::kLastResortUnheld},
+         {"waited", DeeperException::kWaited},
+         {"waited-unheld", DeeperException::kWaitedUnheld}},
+        "where defer_never_deeper gives way: nowhere, when no robot of the deadlock has another "
+        "side node, in a row nobody is held out of (hold_row_mouth), or both at once");
+    t.declare_double("defer_deeper_penalty_m", &P::deeper_penalty_m,
+                     "m: with defer_never_deeper, a deeper side node is still taken when it is "
+                     "nearer than any other by more than this (0: never)",
+                     0.0);
     t.declare_bool(
         "defer_off_all_ways", &P::keep_off_all_ways,
         "a robot sent aside never parks on any waiting robot's way (false: if it must, only off "
@@ -49,6 +63,10 @@ const ParamDeclarations<DeferralParams>& deferral_declarations() {
         "s: the robot with the oldest task, once older than this, is planned first with its way "
         "reserved (0: off)",
         0.0);
+    t.declare_double("priority_lapse_s", &P::priority_lapse_s,
+                     "s: a prioritised robot that has not moved for this long loses priority "
+                     "and is not given it again for as long (0: off)",
+                     0.0);
     t.declare_bool(
         "reserve_way", &P::reserve_way,
         "a prioritised robot whose way is held reserves the free rest of it while it waits");
@@ -109,7 +127,8 @@ bool DeferralResolver::deeper_in_own_dead_end(const RobotView& r, NodeId n,
   if (!params_.never_deeper && !never_deeper) return false;
   if (row < 0 || dead_end_of_[n] != row) return false;
   if (r.goal != kNoNode && dead_end_of_[r.goal] == row) return false;
-  return dead_end_depth_[n] > dead_end_depth_[r.at];
+  if (dead_end_depth_[n] <= dead_end_depth_[r.at]) return false;
+  return never_deeper || !deeper_excepted(r, row);
 }
 
 bool DeferralResolver::recently_left(const RobotView& r, NodeId n) const {
@@ -263,37 +282,43 @@ void DeferralResolver::resolve(const std::vector<RobotId>& group, DeadlockKind k
   // robot's way; and, only where `keep_off_all_ways` is off, off the deadlock's robots' ways.
   Choice best;
   const int last_tier = params_.keep_off_all_ways ? 1 : 2;
-  for (int tier = 0; tier <= last_tier && best.robot == kNoRobot; ++tier) {
-    for (RobotId c : group) {
-      const RobotView& cv = ctx.robots[c];
-      if (cv.moving()) continue;
-      avoid_.clear();
-      for (const RobotView& w : ctx.robots) {
-        if (w.id == c ? tier > 0 : tier == 2 || idle_for(w) <= 0.0) continue;
-        for (NodeId x : desired_route(w)) avoid_.insert(x);
+  // The tiers once more, deeper moves allowed, when that is never_deeper's exception.
+  const int passes = deeper_as_last_resort() ? 2 : 1;
+  for (int pass = 0; pass < passes && best.robot == kNoRobot; ++pass) {
+    last_resort_ = pass == 1;
+    for (int tier = 0; tier <= last_tier && best.robot == kNoRobot; ++tier) {
+      for (RobotId c : group) {
+        const RobotView& cv = ctx.robots[c];
+        if (cv.moving()) continue;
+        avoid_.clear();
+        for (const RobotView& w : ctx.robots) {
+          if (w.id == c ? tier > 0 : tier == 2 || idle_for(w) <= 0.0) continue;
+          for (NodeId x : desired_route(w)) avoid_.insert(x);
+        }
+        for (RobotId g : group) {  // the deadlock's robots are waiting however long they stood
+          if (g == c) continue;
+          for (NodeId x : desired_route(ctx.robots[g])) avoid_.insert(x);
+        }
+        for (const Deferral& d : deferred_) {
+          if (d.active) avoid_.insert(d.side);
+        }
+        for (NodeId x : out.reserved) avoid_.insert(x);
+        // A robot nobody waits for frees nobody by moving: only when no robot that is waited for
+        // can make way is it sent aside, and never deeper into its own dead-end row (that only
+        // lengthens its way out, and the robots entering behind it trap it for longer).
+        const std::pair<int, int> waited = frees(c);
+        const bool frees_nobody = params_.waited_first && waited.first == 0;
+        const SideNode side = side_node_for_deadlock(cv, frees_nobody);
+        if (side.node == kNoNode) continue;
+        // Without root_blocker, of the robots that free somebody the nearest side node wins.
+        const std::pair<int, int> f =
+            params_.root_blocker ? waited : std::pair<int, int>{frees_nobody ? 0 : 1, 0};
+        if (f > best.frees || (f == best.frees && side.distance < best.side.distance))
+          best = {c, side, f};
       }
-      for (RobotId g : group) {  // the deadlock's robots are waiting however long they stood
-        if (g == c) continue;
-        for (NodeId x : desired_route(ctx.robots[g])) avoid_.insert(x);
-      }
-      for (const Deferral& d : deferred_) {
-        if (d.active) avoid_.insert(d.side);
-      }
-      for (NodeId x : out.reserved) avoid_.insert(x);
-      // A robot nobody waits for frees nobody by moving: only when no robot that is waited for
-      // can make way is it sent aside, and never deeper into its own dead-end row (that only
-      // lengthens its way out, and the robots entering behind it trap it for longer).
-      const std::pair<int, int> waited = frees(c);
-      const bool frees_nobody = params_.waited_first && waited.first == 0;
-      const SideNode side = find_side_node(cv, frees_nobody);
-      if (side.node == kNoNode) continue;
-      // Without root_blocker, of the robots that free somebody the nearest side node wins.
-      const std::pair<int, int> f =
-          params_.root_blocker ? waited : std::pair<int, int>{frees_nobody ? 0 : 1, 0};
-      if (f > best.frees || (f == best.frees && side.distance < best.side.distance))
-        best = {c, side, f};
     }
   }
+  last_resort_ = false;
   DeadlockReport report{
       kind, group,
       best.robot == kNoRobot ? DeadlockResolution::kNone : DeadlockResolution::kDeferral,
@@ -380,8 +405,9 @@ void DeferralResolver::resolve_stalls_and_choose_priority(DeferralResult& out) {
     Priority& p = priority_[id];
     if (p.active && (ctx.robots[id].task_start_time != p.task_start || is_deferred(id)))
       p.active = false;
-    priority_taken = priority_taken || p.active;
   }
+  lapse_priorities();
+  for (RobotId id = 0; id < n; ++id) priority_taken = priority_taken || priority_[id].active;
   std::vector<RobotId> by_idle(n);
   for (RobotId id = 0; id < n; ++id) by_idle[id] = id;
   std::stable_sort(by_idle.begin(), by_idle.end(), [&](RobotId a, RobotId b) {
@@ -426,7 +452,8 @@ void DeferralResolver::resolve_stalls_and_choose_priority(DeferralResult& out) {
   // One at a time: several at once would be prioritised planning in id order all over again.
   // Not a robot whose goal lies on another candidate's way: parked there after its task it would
   // trap that robot (deeper in a dead-end row, say) for as long again; the other goes first.
-  std::erase_if(candidates, [&](const Candidate& c) { return is_deferred(c.id); });
+  std::erase_if(candidates,
+                [&](const Candidate& c) { return is_deferred(c.id) || lapsed_recently(c.id); });
   if (priority_taken) return;
   // Aging: the robot with the oldest task, once older than `priority_age_s`, goes first whatever
   // the stalls, with its way reserved (newcomers must not keep filling the row it must leave).
@@ -439,7 +466,8 @@ void DeferralResolver::resolve_stalls_and_choose_priority(DeferralResult& out) {
       if (oldest == kNoRobot || r.task_start_time < ctx.robots[oldest].task_start_time) oldest = id;
     }
     if (oldest != kNoRobot) {
-      priority_[oldest] = {true, ctx.robots[oldest].task_start_time, true};
+      priority_[oldest] = {true, ctx.robots[oldest].task_start_time, true, ctx.time,
+                           priority_[oldest].lapsed_at};
       out.prioritised.push_back(oldest);
       return;
     }
@@ -460,7 +488,8 @@ void DeferralResolver::resolve_stalls_and_choose_priority(DeferralResult& out) {
       break;
     }
   }
-  priority_[chosen.id] = {true, ctx.robots[chosen.id].task_start_time};
+  priority_[chosen.id] = {true, ctx.robots[chosen.id].task_start_time, false, ctx.time,
+                          priority_[chosen.id].lapsed_at};
   if (chosen.starved)
     out.deadlocks.push_back(
         {DeadlockKind::kStarved, {chosen.id}, DeadlockResolution::kPriority, false});
