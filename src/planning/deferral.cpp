@@ -28,16 +28,6 @@ const ParamDeclarations<DeferralParams>& deferral_declarations() {
     t.declare_bool(
         "defer_never_deeper", &P::never_deeper,
         "never send a robot deeper into the dead-end row it stands in, unless its goal lies there");
-    t.declare_choice<DeeperException>(
-        "defer_deeper_exception", &P::deeper_exception,
-        {{"none", DeeperException::kNone},
-         {"last-resort", DeeperException::kLastResort},
-         {"unheld", DeeperException::kUnheld},
-         {"last-resort-unheld", DeeperException::kLastResortUnheld},
-         {"waited", DeeperException::kWaited},
-         {"waited-unheld", DeeperException::kWaitedUnheld}},
-        "where defer_never_deeper gives way: nowhere, when no robot of the deadlock has another "
-        "side node, in a row nobody is held out of (hold_row_mouth), or both at once");
     t.declare_double("defer_deeper_penalty_m", &P::deeper_penalty_m,
                      "m: with defer_never_deeper, a deeper side node is still taken when it is "
                      "nearer than any other by more than this (0: never)",
@@ -128,7 +118,7 @@ bool DeferralResolver::deeper_in_own_dead_end(const RobotView& r, NodeId n,
   if (row < 0 || dead_end_of_[n] != row) return false;
   if (r.goal != kNoNode && dead_end_of_[r.goal] == row) return false;
   if (dead_end_depth_[n] <= dead_end_depth_[r.at]) return false;
-  return never_deeper || !deeper_excepted(r, row);
+  return never_deeper || !deeper_allowed_;
 }
 
 bool DeferralResolver::recently_left(const RobotView& r, NodeId n) const {
@@ -282,43 +272,37 @@ void DeferralResolver::resolve(const std::vector<RobotId>& group, DeadlockKind k
   // robot's way; and, only where `keep_off_all_ways` is off, off the deadlock's robots' ways.
   Choice best;
   const int last_tier = params_.keep_off_all_ways ? 1 : 2;
-  // The tiers once more, deeper moves allowed, when that is never_deeper's exception.
-  const int passes = deeper_as_last_resort() ? 2 : 1;
-  for (int pass = 0; pass < passes && best.robot == kNoRobot; ++pass) {
-    last_resort_ = pass == 1;
-    for (int tier = 0; tier <= last_tier && best.robot == kNoRobot; ++tier) {
-      for (RobotId c : group) {
-        const RobotView& cv = ctx.robots[c];
-        if (cv.moving()) continue;
-        avoid_.clear();
-        for (const RobotView& w : ctx.robots) {
-          if (w.id == c ? tier > 0 : tier == 2 || idle_for(w) <= 0.0) continue;
-          for (NodeId x : desired_route(w)) avoid_.insert(x);
-        }
-        for (RobotId g : group) {  // the deadlock's robots are waiting however long they stood
-          if (g == c) continue;
-          for (NodeId x : desired_route(ctx.robots[g])) avoid_.insert(x);
-        }
-        for (const Deferral& d : deferred_) {
-          if (d.active) avoid_.insert(d.side);
-        }
-        for (NodeId x : out.reserved) avoid_.insert(x);
-        // A robot nobody waits for frees nobody by moving: only when no robot that is waited for
-        // can make way is it sent aside, and never deeper into its own dead-end row (that only
-        // lengthens its way out, and the robots entering behind it trap it for longer).
-        const std::pair<int, int> waited = frees(c);
-        const bool frees_nobody = params_.waited_first && waited.first == 0;
-        const SideNode side = side_node_for_deadlock(cv, frees_nobody);
-        if (side.node == kNoNode) continue;
-        // Without root_blocker, of the robots that free somebody the nearest side node wins.
-        const std::pair<int, int> f =
-            params_.root_blocker ? waited : std::pair<int, int>{frees_nobody ? 0 : 1, 0};
-        if (f > best.frees || (f == best.frees && side.distance < best.side.distance))
-          best = {c, side, f};
+  for (int tier = 0; tier <= last_tier && best.robot == kNoRobot; ++tier) {
+    for (RobotId c : group) {
+      const RobotView& cv = ctx.robots[c];
+      if (cv.moving()) continue;
+      avoid_.clear();
+      for (const RobotView& w : ctx.robots) {
+        if (w.id == c ? tier > 0 : tier == 2 || idle_for(w) <= 0.0) continue;
+        for (NodeId x : desired_route(w)) avoid_.insert(x);
       }
+      for (RobotId g : group) {  // the deadlock's robots are waiting however long they stood
+        if (g == c) continue;
+        for (NodeId x : desired_route(ctx.robots[g])) avoid_.insert(x);
+      }
+      for (const Deferral& d : deferred_) {
+        if (d.active) avoid_.insert(d.side);
+      }
+      for (NodeId x : out.reserved) avoid_.insert(x);
+      // A robot nobody waits for frees nobody by moving: only when no robot that is waited for
+      // can make way is it sent aside, and never deeper into its own dead-end row (that only
+      // lengthens its way out, and the robots entering behind it trap it for longer).
+      const std::pair<int, int> waited = frees(c);
+      const bool frees_nobody = params_.waited_first && waited.first == 0;
+      const SideNode side = side_node_for_deadlock(cv, frees_nobody);
+      if (side.node == kNoNode) continue;
+      // Without root_blocker, of the robots that free somebody the nearest side node wins.
+      const std::pair<int, int> f =
+          params_.root_blocker ? waited : std::pair<int, int>{frees_nobody ? 0 : 1, 0};
+      if (f > best.frees || (f == best.frees && side.distance < best.side.distance))
+        best = {c, side, f};
     }
   }
-  last_resort_ = false;
   DeadlockReport report{
       kind, group,
       best.robot == kNoRobot ? DeadlockResolution::kNone : DeadlockResolution::kDeferral,

@@ -1,46 +1,15 @@
-// Where "never deeper" gives way (DeferralParams::deeper_exception).
+// Where "never deeper" gives way (DeferralParams::deeper_penalty_m).
 //
 // Never sending a robot deeper into its own dead-end row keeps it from being trapped for longer
-// by the robots behind it, but where the deadlock's robots have no other side node they then
-// wait: measured over the farm family, that costs throughput at 20 robots (docs/planners.md). A
-// deeper move is what traps a robot when the row-mouth hold is emptying its row (a newcomer is
-// held out until the robots inside have left); elsewhere it is a cheap way to let a robot by.
+// by the robots behind it, but the other robots of the deadlock may then have to make way from
+// far off (out of the whole row, across a busy headland), or nobody moves: measured over the farm
+// family, that costs throughput at 20 robots (docs/planners.md). With a penalty, a deeper node is
+// still taken when it is that much nearer than any other: a step or two deeper instead of a long
+// way back.
 
 #include "mrpp/planning/deferral.hpp"
 
 namespace mrpp::planning {
-
-bool DeferralResolver::row_held(int row) const {
-  for (RobotId b = 0; b < held_by_.size(); ++b) {
-    const RobotId a = held_by_[b];
-    if (a != kNoRobot && dead_end_of_[ctx_->robots[a].at] == row) return true;
-  }
-  return false;
-}
-
-bool DeferralResolver::deeper_as_last_resort() const {
-  return params_.never_deeper && (params_.deeper_exception == DeeperException::kLastResort ||
-                                  params_.deeper_exception == DeeperException::kLastResortUnheld);
-}
-
-bool DeferralResolver::deeper_excepted(const RobotView& r, int row) const {
-  if (deeper_allowed_) return true;
-  switch (params_.deeper_exception) {
-    case DeeperException::kNone:
-      return false;
-    case DeeperException::kLastResort:
-      return last_resort_;
-    case DeeperException::kUnheld:
-      return !row_held(row);
-    case DeeperException::kLastResortUnheld:
-      return last_resort_ && !row_held(row);
-    case DeeperException::kWaited:
-      return frees(r.id).first > 0;
-    case DeeperException::kWaitedUnheld:
-      return frees(r.id).first > 0 && !row_held(row);
-  }
-  return false;
-}
 
 DeferralResolver::SideNode DeferralResolver::side_node_for_deadlock(const RobotView& r,
                                                                     bool never_deeper) {

@@ -18,7 +18,8 @@
 //      - not a node the robot was sent away from, nor back along a deferral it was given,
 //        within the last `memory_s` (no ping-pong between two nodes),
 //      - with `never_deeper`: not deeper in the dead-end row the robot stands in, unless its goal
-//        lies in that row;
+//        lies in that row (with `deeper_penalty_m`, unless the deeper node is that much nearer
+//        than any other);
 //    it holds there until the robots it made way for have moved (or `hold_max_s` passes), then
 //    resumes its task. When none of the deadlock's robots has a side node, the report says so.
 // While deferred, a robot is planned first: its route to the side node is reserved (blocked) for
@@ -29,6 +30,8 @@
 //    no robot that is waited for can go, and never deeper into its own dead-end row;
 //  - aging (`priority_age_s` > 0): the robot with the oldest task, once older than that, is
 //    planned first with its way reserved, so newcomers stop filling the row it must leave.
+// With `priority_lapse_s`, a prioritised robot that has not moved for that long loses priority
+// (and may not have it again for as long), so that the next candidate gets its turn.
 // A robot that has stood still for `stall_timeout_s` although nobody stands in its way is
 // starved: the others' routes keep taking its way (prioritised planning with a fixed order does
 // this). It is then planned first the same way, with its route to its goal reserved, until that
@@ -47,16 +50,6 @@
 
 namespace mrpp::planning {
 
-/// When `never_deeper` may still send a robot deeper into its own dead-end row.
-enum class DeeperException {
-  kNone,              ///< never
-  kLastResort,        ///< when no robot of the deadlock has another side node
-  kUnheld,            ///< into a row nobody is held out of (row-mouth hold)
-  kLastResortUnheld,  ///< both at once: only as the last resort, and only into such a row
-  kWaited,            ///< for a robot somebody waits for (its move frees somebody)
-  kWaitedUnheld,      ///< for a robot somebody waits for, into a row nobody is held out of
-};
-
 struct DeferralParams {
   bool enabled = true;
   double cycle_confirm_s = 5.0;   ///< idle time before a wait-for cycle counts as a deadlock
@@ -72,8 +65,6 @@ struct DeferralParams {
   /// never_deeper too: measured over the farm family, both cost throughput (docs/planners.md).
   bool root_blocker = false;
   bool never_deeper = false;  ///< never deeper into the robot's own dead-end row (see above)
-  /// Where never_deeper gives way (deferral_deeper.cpp).
-  DeeperException deeper_exception = DeeperException::kNone;
   /// With never_deeper: a deeper side node is still taken when it is nearer than the nearest
   /// other by more than this (m; 0: never).
   double deeper_penalty_m = 0.0;
@@ -172,7 +163,7 @@ class DeferralResolver {
     double task_start = 0.0;   // the task it was given priority for
     bool aged = false;         // given for its task's age: its way is reserved while held
     double given_at = 0.0;     // when it was given
-    double lapsed_at = -1e18;  // when it last lapsed (priority_lapse.cpp)
+    double lapsed_at = -1e18;  // when it last lapsed (deferral_priority_lapse.cpp)
   };
   struct Deferral {
     bool active = false;
@@ -213,19 +204,14 @@ class DeferralResolver {
   /// True when sending r to n would take it deeper into the dead-end row it stands in while its
   /// goal is not in that row (and never_deeper applies: the parameter, or `never_deeper`).
   bool deeper_in_own_dead_end(const RobotView& r, NodeId n, bool never_deeper) const;
-  /// True when `never_deeper` gives way for the dead-end row `row` now (deferral_deeper.cpp).
-  bool deeper_excepted(const RobotView& r, int row) const;
-  /// True when the row-mouth hold holds a robot out of dead-end row `row` at this instance.
-  bool row_held(int row) const;
-  /// True when resolve() should look again, deeper moves allowed, if nobody has a side node.
-  bool deeper_as_last_resort() const;
   /// find_side_node for resolve(): with `deeper_penalty_m`, a deeper node when it is that much
   /// nearer than any other (its distance then counts the penalty).
   SideNode side_node_for_deadlock(const RobotView& r, bool never_deeper);
   /// True when r was sent away from n, or from n to where it stands, within memory_s.
   bool recently_left(const RobotView& r, NodeId n) const;
   /// Ends the priority of robots that have not moved for `priority_lapse_s` while prioritised
-  /// (priority_lapse.cpp); true when r may not be given priority now, having lapsed recently.
+  /// (deferral_priority_lapse.cpp); true when r may not be given priority now, having lapsed
+  /// recently.
   void lapse_priorities();
   bool lapsed_recently(RobotId r) const;
   /// Waiting robots that wait for r: (directly, directly or through others).
@@ -251,7 +237,6 @@ class DeferralResolver {
   std::vector<char> desired_ok_;
   std::vector<std::vector<RobotId>> waits_;  // robot -> the robots holding its way
   std::vector<char> handled_;
-  bool last_resort_ = false;     // resolve() is looking again, deeper moves allowed
   bool deeper_allowed_ = false;  // side_node_for_deadlock() is looking past never_deeper
   routing::NodeSet avoid_, visited_;
   std::vector<RobotId> goal_owner_;
