@@ -18,7 +18,8 @@
 //      - not a node the robot was sent away from, nor back along a deferral it was given,
 //        within the last `memory_s` (no ping-pong between two nodes),
 //      - with `never_deeper`: not deeper in the dead-end row the robot stands in, unless its goal
-//        lies in that row;
+//        lies in that row (with `deeper_penalty_m`, unless the deeper node is that much nearer
+//        than any other);
 //    it holds there until the robots it made way for have moved (or `hold_max_s` passes), then
 //    resumes its task. When none of the deadlock's robots has a side node, the report says so.
 // While deferred, a robot is planned first: its route to the side node is reserved (blocked) for
@@ -29,6 +30,8 @@
 //    no robot that is waited for can go, and never deeper into its own dead-end row;
 //  - aging (`priority_age_s` > 0): the robot with the oldest task, once older than that, is
 //    planned first with its way reserved, so newcomers stop filling the row it must leave.
+// With `priority_lapse_s`, a prioritised robot that has not moved for that long loses priority
+// (and may not have it again for as long), so that the next candidate gets its turn.
 // A robot that has stood still for `stall_timeout_s` although nobody stands in its way is
 // starved: the others' routes keep taking its way (prioritised planning with a fixed order does
 // this). It is then planned first the same way, with its route to its goal reserved, until that
@@ -62,9 +65,16 @@ struct DeferralParams {
   /// never_deeper too: measured over the farm family, both cost throughput (docs/planners.md).
   bool root_blocker = false;
   bool never_deeper = false;  ///< never deeper into the robot's own dead-end row (see above)
+  /// With never_deeper: a deeper side node is still taken when it is nearer than the nearest
+  /// other by more than this (m; 0: never).
+  double deeper_penalty_m = 0.0;
   /// The robot with the oldest task, once older than this, is planned first, its way reserved
   /// (0: off).
   double priority_age_s = 0.0;
+  /// A prioritised robot that has not moved for this long (s) since it was given priority loses
+  /// it, and is not given it again for as long: one robot that cannot move must not hold the one
+  /// priority there is (0: off).
+  double priority_lapse_s = 0.0;
   /// A robot nobody waits for is sent aside only when no robot waited for can go, and never
   /// deeper into its own dead-end row: moving it frees nobody.
   bool waited_first = false;
@@ -150,8 +160,10 @@ class DeferralResolver {
  private:
   struct Priority {
     bool active = false;
-    double task_start = 0.0;  // the task it was given priority for
-    bool aged = false;        // given for its task's age: its way is reserved while held
+    double task_start = 0.0;   // the task it was given priority for
+    bool aged = false;         // given for its task's age: its way is reserved while held
+    double given_at = 0.0;     // when it was given
+    double lapsed_at = -1e18;  // when it last lapsed (deferral_priority_lapse.cpp)
   };
   struct Deferral {
     bool active = false;
@@ -192,8 +204,16 @@ class DeferralResolver {
   /// True when sending r to n would take it deeper into the dead-end row it stands in while its
   /// goal is not in that row (and never_deeper applies: the parameter, or `never_deeper`).
   bool deeper_in_own_dead_end(const RobotView& r, NodeId n, bool never_deeper) const;
+  /// find_side_node for resolve(): with `deeper_penalty_m`, a deeper node when it is that much
+  /// nearer than any other (its distance then counts the penalty).
+  SideNode side_node_for_deadlock(const RobotView& r, bool never_deeper);
   /// True when r was sent away from n, or from n to where it stands, within memory_s.
   bool recently_left(const RobotView& r, NodeId n) const;
+  /// Ends the priority of robots that have not moved for `priority_lapse_s` while prioritised
+  /// (deferral_priority_lapse.cpp); true when r may not be given priority now, having lapsed
+  /// recently.
+  void lapse_priorities();
+  bool lapsed_recently(RobotId r) const;
   /// Waiting robots that wait for r: (directly, directly or through others).
   std::pair<int, int> frees(RobotId r) const;
   /// Seconds r has stood still with a goal it has not reached; -1 when it has not (or is
@@ -217,6 +237,7 @@ class DeferralResolver {
   std::vector<char> desired_ok_;
   std::vector<std::vector<RobotId>> waits_;  // robot -> the robots holding its way
   std::vector<char> handled_;
+  bool deeper_allowed_ = false;  // side_node_for_deadlock() is looking past never_deeper
   routing::NodeSet avoid_, visited_;
   std::vector<RobotId> goal_owner_;
 
