@@ -161,7 +161,8 @@ void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan)
   const std::size_t furthest = path_.size() - 1;
   std::size_t stop = committed;
   const std::size_t tries = static_cast<std::size_t>(std::max(1, opt_.stop_candidates));
-  for (std::size_t k = furthest; k > committed && furthest - k < tries; --k) {
+  const std::size_t first_stop = first_stop_allowed(r.id);  // beyond where it stepped aside from
+  for (std::size_t k = furthest; k > committed && k >= first_stop && furthest - k < tries; --k) {
     safety_.set_claim(r.id, std::span<const NodeId>(claim).subspan(k));
     for (std::size_t g = 0; g < grants_needed_[k]; ++g)
       safety_.grant(r.id, new_grants_[g].first, new_grants_[g].second);
@@ -182,6 +183,10 @@ void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan)
     // Standing where it is, the robot closes a cycle of waiting (typically: it waits on the way
     // out of a corridor whose holder waits for it). Then it steps aside, if it can, to the
     // nearest place from which it can finish.
+    if (!r.moving() && opt_.aside_nodes > 0 && opt_.lowest_yields) {
+      stuck_.push_back(r.id);  // steps aside after the others, if still needed
+      return;
+    }
     if (!r.moving() && opt_.aside_nodes > 0 && !safety_.completable(r.id) && !outside_yields(r))
       step_aside(r, plan);
     return;
@@ -273,6 +278,7 @@ bool CorridorPlanner::step_aside(const planning::RobotView& r, planning::Plan& p
   }
   take(r.id, path_);
   plan.paths[r.id] = path_;
+  remember_aside(r);
   return true;
 }
 
@@ -335,6 +341,7 @@ void CorridorPlanner::plan_core(const planning::PlanningContext& ctx, planning::
     take(r.id, c);
   }
   release_finished_grants(ctx);
+  forget_stale_asides(ctx);
   queued_.clear();
 
   // Robots holding grants first (they must drain their corridors), then the longest on its task.
@@ -343,7 +350,9 @@ void CorridorPlanner::plan_core(const planning::PlanningContext& ctx, planning::
   std::vector<RobotId> order = get_priorities(all, planning::Heuristic::kTaskStartTime);
   std::stable_partition(order.begin(), order.end(),
                         [&](RobotId id) { return !safety_.grants_of(id).empty(); });
+  stuck_.clear();
   for (RobotId id : order) assign(ctx.robots[id], plan);
+  step_aside_lowest_first(plan);
   for (std::size_t i = 0; i < n; ++i) last_path_[i] = plan.paths[i];
   report(plan);
 }
@@ -417,6 +426,15 @@ planning::PlannerInfo corridor_planner_info() {
           "outside_yields", &O::outside_yields,
           "in a cycle of waiting between a robot in a corridor and robots on wide places outside "
           "it, those outside step aside (false: the one inside may step deeper in)")
+      .declare_bool(
+          "aside_memory", &O::aside_memory,
+          "a robot that stepped aside from a node stops again only beyond it on its way, until it "
+          "passes it, its task changes or the stall timeout runs out (false: it may go straight "
+          "back)")
+      .declare_bool(
+          "lowest_yields", &O::lowest_yields,
+          "robots that must step aside do so after all are assigned, lowest priority first, each "
+          "only if still in a cycle (false: each as it is assigned, highest priority first)")
       .declare_double(
           "horizon_s", &O::horizon_s,
           "time window (s): robots reserve their way and ask for corridors only as far as they "

@@ -143,6 +143,7 @@ TEST(CorridorOutsideYields, TheRobotOnTheWidePlaceStepsAsideNotTheOneInTheRow) {
     CorridorOptions o;
     o.horizon_s = 0.0;
     o.outside_yields = c.yields;
+    o.lowest_yields = false;  // the cases are worked for step-asides in priority order
     CorridorPlanner p(o, d);
     const Plan plan = p.plan(s.ctx(c.now));
     EXPECT_EQ(s.names(plan.paths[b]), c.b_path) << c.yields << " " << c.now;

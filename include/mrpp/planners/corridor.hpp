@@ -181,6 +181,16 @@ struct CorridorOptions {
   /// In a cycle of waiting between a robot inside a corridor and robots on wide places outside
   /// it, the ones outside step aside, not the one inside (corridor/outside_yields.cpp).
   bool outside_yields = true;
+  /// A robot that stepped aside from a node stops again only beyond that node on its claim (it
+  /// goes back when it can go on, not to stand where its cycle of waiting was), until it passes
+  /// the node, its task changes, or deferral's stall timeout runs out
+  /// (corridor/aside_memory.cpp).
+  bool aside_memory = false;
+  /// The robots that must step aside (not completable, cannot move) do so after every robot has
+  /// been assigned, lowest priority first, each only if still not completable: the lowest
+  /// priority in a cycle makes way (corridor/lowest_yields.cpp). false: each steps aside as it is
+  /// assigned, highest priority first.
+  bool lowest_yields = true;
 };
 
 /// Seconds to drive the longest through corridor (both ends branching) end to end at its edges'
@@ -196,6 +206,7 @@ class CorridorPlanner final : public planning::BasePlanner {
     table_for_ = nullptr;
     sized_robots_ = 0;
     last_path_.clear();
+    aside_from_.clear();
     admission_.reset();
     cap_for_ = nullptr;
   }
@@ -226,6 +237,19 @@ class CorridorPlanner final : public planning::BasePlanner {
   /// outside corridors with a task of its own: those step back there, r does not step deeper in
   /// (corridor/outside_yields.cpp; CorridorOptions::outside_yields).
   bool outside_yields(const planning::RobotView& r);
+  /// Step-aside memory (corridor/aside_memory.cpp; CorridorOptions::aside_memory): robot r steps
+  /// aside from where it stands now.
+  void remember_aside(const planning::RobotView& r);
+  /// Forgets the step-asides whose node is no longer ahead on the robot's route, or that are
+  /// older than the stall timeout or from an earlier task.
+  void forget_stale_asides(const planning::PlanningContext& ctx);
+  /// The first index along robot r's claim where it may stop this instance.
+  std::size_t first_stop_allowed(RobotId r) const;
+  /// The robots left in stuck_ step aside, lowest priority first, those still not completable
+  /// (corridor/lowest_yields.cpp; CorridorOptions::lowest_yields).
+  void step_aside_lowest_first(planning::Plan& plan);
+  /// Does robot r wait, directly or through others, for a robot that stepped aside this instance?
+  bool waits_on_stepped(RobotId r);
   /// Marks nodes as on robot r's path this instance.
   void take(RobotId r, std::span<const NodeId> nodes);
   /// Grants held and robots refused one, for the trace.
@@ -253,6 +277,10 @@ class CorridorPlanner final : public planning::BasePlanner {
   std::vector<NodeId> taken_list_;
   std::vector<std::vector<NodeId>> last_path_, commit_;
   std::vector<std::pair<int, RobotId>> queued_;  // (corridor, robot) refused this instance
+  std::vector<RobotId> stepped_, reach_;         // stepped aside this instance; wait-for search
+  std::vector<RobotId> stuck_;      // in priority order: robots to step aside after the assignment
+  std::vector<NodeId> aside_from_;  // per robot: the node it last stepped aside from (or none)
+  std::vector<double> aside_since_, aside_task_;  // when, and the task (its start time) then
 };
 
 planning::PlannerInfo corridor_planner_info();
