@@ -128,6 +128,7 @@ void CorridorPlanner::assign(const planning::RobotView& r, planning::Plan& plan)
       side_claim_.insert(side_claim_.end(), claim.begin() + 1, claim.end());
       safety_.set_claim(r.id, side_claim_);
       plan.paths[r.id] = commit;
+      if (opt_.lowest_yields) stepped_.push_back(r.id);  // still making way
       return;
     }
     committed = commit.size() - 1;
@@ -351,6 +352,7 @@ void CorridorPlanner::plan_core(const planning::PlanningContext& ctx, planning::
   std::stable_partition(order.begin(), order.end(),
                         [&](RobotId id) { return !safety_.grants_of(id).empty(); });
   stuck_.clear();
+  stepped_.clear();
   for (RobotId id : order) assign(ctx.robots[id], plan);
   step_aside_lowest_first(plan);
   for (std::size_t i = 0; i < n; ++i) last_path_[i] = plan.paths[i];

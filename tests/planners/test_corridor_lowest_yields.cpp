@@ -95,4 +95,45 @@ TEST(CorridorLowestYields, InACycleOnlyTheLowerPriorityStepsAsideNotBoth) {
   }
 }
 
+// kRow with a dead end y1 y2 off x2 in place of y1, and C parked on y1. Instance 1: A parked on
+// x2, B drives k2 -> k1 (it holds the corridor westwards). Instance 2: new tasks as above, B west
+// to w1, A east to e1: the cycle. A, the lower, finds no place to step aside to (w1 is on B's
+// claim, y1 is C's), so B steps aside: out of the far end to z1 (k1 k2 b3 z1, as in the case
+// above with the option off). Instance 3: B is on its way (between k1 and k2), C has moved on to
+// y2. A still waits for B's grant, so it is not completable:
+//  - B, still driving to its side place, is making way: A waits and does not step aside;
+//  - were only the robots stepping aside at this instance counted, A would step aside to y1 now
+//    as well, both driving away from their goals.
+// Instance 4: B is at z1 and out of the corridor, its grant let go, and A drives through to e1.
+const char* const kRowWithYard = R"(
+w1-----x2-----k1-----k2-----b3-----e1
+       |                    |
+       y1-----y2            z1
+)";
+
+TEST(CorridorLowestYields, ARobotStillDrivingToItsSidePlaceIsLeftToMakeWay) {
+  Scene s(kRowWithYard);
+  const RobotId a = s.add({"A", "x2", "", "", 0.0});
+  const RobotId b = s.add({"B", "k2", "k1", "", 0.0});
+  const RobotId c = s.add({"C", "y1", "", "", 0.0});
+  CorridorPlanner p = planner(true);
+  ASSERT_EQ(s.names(p.plan(s.ctx(0.0)).paths[b]), (Names{"k2", "k1"}));
+  s.place(b, "k1");
+  s.robot(b).goal = s.id("w1");
+  s.robot(b).task_start_time = 5.0;
+  s.robot(a).goal = s.id("e1");
+  s.robot(a).task_start_time = 4.0;
+  const Plan second = p.plan(s.ctx(5.0));
+  ASSERT_TRUE(second.paths[a].empty());
+  ASSERT_EQ(s.names(second.paths[b]), (Names{"k1", "k2", "b3", "z1"}));
+  s.place(b, "k2", "k1");
+  s.place(c, "y2");
+  const Plan third = p.plan(s.ctx(6.0));
+  EXPECT_TRUE(third.paths[a].empty());
+  EXPECT_EQ(s.names(third.paths[b]), (Names{"k2", "b3", "z1"}));
+  s.place(b, "z1");
+  const Plan fourth = p.plan(s.ctx(12.0));
+  EXPECT_EQ(s.names(fourth.paths[a]), (Names{"x2", "k1", "k2", "b3", "e1"}));
+}
+
 }  // namespace

@@ -277,7 +277,7 @@ class CorridorPlanner final : public planning::BasePlanner {
   std::vector<NodeId> taken_list_;
   std::vector<std::vector<NodeId>> last_path_, commit_;
   std::vector<std::pair<int, RobotId>> queued_;  // (corridor, robot) refused this instance
-  std::vector<RobotId> stepped_, reach_;         // stepped aside this instance; wait-for search
+  std::vector<RobotId> stepped_, reach_;  // stepping aside (this instance or still driving); search
   std::vector<RobotId> stuck_;      // in priority order: robots to step aside after the assignment
   std::vector<NodeId> aside_from_;  // per robot: the node it last stepped aside from (or none)
   std::vector<double> aside_since_, aside_task_;  // when, and the task (its start time) then

@@ -14,9 +14,13 @@
 // that has just stepped aside leaves it at that. Traced on Riseholme (5 robots, seed 5): two
 // robots met head on in a row, the lower one stepped out of it, but its grant for the row (let go
 // only at the next instance, once it is out) still barred the other's way, so the model saw the
-// cycle unbroken and the other stepped aside too, ten nodes back down the row. The higher-priority
-// robots of the cycle then go on at the next instance instead of driving back; if the step-aside
-// did not break the cycle, the next instance finds it and the next robot steps aside.
+// cycle unbroken and the other stepped aside too, ten nodes back down the row. A robot still
+// driving to the place it stepped aside to at an earlier instance counts as stepping aside too:
+// otherwise, traced on Riseholme (5 robots, seed 5), two robots head on across two corridors,
+// each holding a grant the other needs, took turns stepping one node aside while the other drove,
+// for the rest of the hour. The higher-priority robots of the cycle then go on once the way is
+// clear instead of driving back; if the step-aside did not break the cycle, a later instance finds
+// it and the next robot steps aside.
 
 #include <algorithm>
 
@@ -39,7 +43,6 @@ bool CorridorPlanner::waits_on_stepped(RobotId r) {
 }
 
 void CorridorPlanner::step_aside_lowest_first(planning::Plan& plan) {
-  stepped_.clear();
   for (auto it = stuck_.rbegin(); it != stuck_.rend(); ++it) {
     const planning::RobotView& r = ctx().robots[*it];
     if (!safety_.completable(r.id) && !waits_on_stepped(r.id) && !outside_yields(r)) {
