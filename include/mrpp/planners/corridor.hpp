@@ -187,9 +187,10 @@ struct CorridorOptions {
   /// (corridor/aside_memory.cpp).
   bool aside_memory = false;
   /// The robots that must step aside (not completable, cannot move) do so after every robot has
-  /// been assigned, lowest priority first, each only if still not completable: the lowest
-  /// priority in a cycle makes way (corridor/lowest_yields.cpp). false: each steps aside as it is
-  /// assigned, highest priority first.
+  /// been assigned, lowest priority first, each only if still not completable and not waiting
+  /// for a robot that is stepping aside: the lowest priority in a cycle makes way, one robot at a
+  /// time (corridor/lowest_yields.cpp). false: each steps aside as it is assigned, highest
+  /// priority first.
   bool lowest_yields = true;
 };
 
