@@ -289,7 +289,7 @@ bool CorridorPlanner::screen(const planning::PlanningContext& ctx,
   if (cap_ < 0) return false;
   admission_.update(
       ctx, cap_, [this](const planning::RobotView& r) { return empty_map_route(r); },
-      opt_.admit_age_s, opt_.admit_count_in_way, opt_.hold_out);
+      opt_.admit_age_s, opt_.admit_count_in_way, opt_.hold_out, opt_.step_deeper);
   bool any = false;
   for (planning::RobotView& r : view) {
     if (!admission_.held(r.id)) continue;
@@ -401,6 +401,11 @@ planning::PlannerInfo corridor_planner_info() {
           "hold_out", &O::hold_out,
           "held robots standing in a dead-end row wait at a free wide place outside the rows "
           "(false: deeper in their row)")
+      .declare_bool(
+          "step_deeper", &O::step_deeper,
+          "a held robot in a dead-end row on an admitted robot's way into that row drives deeper "
+          "ahead of it and stays held, where there is room beyond the way (false: it is admitted "
+          "and comes out)")
       .declare_double(
           "pass_slack_m", &O::pass_slack_m,
           "a robot standing on a branching node a few nodes ahead is driven round when that costs "

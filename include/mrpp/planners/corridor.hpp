@@ -165,6 +165,9 @@ struct CorridorOptions {
   /// Held robots standing in a dead-end row wait at a wide place outside the rows
   /// (corridor_hold_place.hpp) instead of deeper in the row.
   bool hold_out = true;
+  /// A held robot in a dead-end row on an admitted robot's way into that row steps deeper ahead of
+  /// it, staying held, instead of being admitted to come out head on (corridor_step_deeper.hpp).
+  bool step_deeper = false;
   /// Time window (s): a robot reserves its way, and asks for the corridors on it, only as far as
   /// it drives within this many seconds (corridor_time_windows.hpp); <= 0: its whole free way.
   double horizon_s = 30.0;

@@ -38,8 +38,12 @@ class CorridorAdmission {
   /// are admitted by the order all the same); otherwise only those admitted by the order.
   /// `hold_out`: a held robot standing in a dead-end row waits at a wide place outside the rows
   /// (corridor_hold_place.hpp) where one is free, instead of deeper in its row.
+  /// `step_deeper`: a held robot in a dead-end row on an admitted robot's way into that row steps
+  /// deeper, ahead of it, instead of being admitted (corridor_step_deeper.hpp), where there is
+  /// room.
   void update(const planning::PlanningContext& ctx, int cap, const Way& way,
-              double age_limit_s = 0.0, bool count_in_way = false, bool hold_out = false);
+              double age_limit_s = 0.0, bool count_in_way = false, bool hold_out = false,
+              bool step_deeper = false);
   /// Robots with a goal that are not admitted: hold where they stand.
   bool held(RobotId r) const { return r < held_.size() && held_[r] != 0; }
   bool admitted(RobotId r) const { return r < admitted_.size() && admitted_[r] != 0; }
@@ -62,7 +66,8 @@ class CorridorAdmission {
   void reset() { admitted_.clear(); }
 
  private:
-  void place_held(const planning::PlanningContext& ctx, bool hold_out);
+  void learn_map(const map::Map& m);
+  void place_held(const planning::PlanningContext& ctx, bool hold_out, bool step_deeper);
   std::vector<char> admitted_, held_;
   std::vector<double> task_;    // per robot: task_start_time of the task it was admitted for
   std::vector<char> on_way_;    // per node: on an admitted robot's way (during update)

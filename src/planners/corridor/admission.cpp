@@ -6,6 +6,7 @@
 
 #include "mrpp/map/map.hpp"
 #include "mrpp/planners/corridor_admission_order.hpp"
+#include "mrpp/planners/corridor_step_deeper.hpp"
 
 namespace mrpp::planners {
 
@@ -19,8 +20,10 @@ bool has_task(const planning::RobotView& r) {
 }  // namespace
 
 void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, const Way& way,
-                               double age_limit_s, bool count_in_way, bool hold_out) {
+                               double age_limit_s, bool count_in_way, bool hold_out,
+                               bool step_deeper) {
   const std::size_t n = ctx.robots.size();
+  learn_map(*ctx.map);
   admitted_.resize(n, 0);
   task_.resize(n, 0.0);
   held_.assign(n, 0);
@@ -81,8 +84,14 @@ void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, co
       frontier_.pop_back();
       mark(id);
       // Held robots standing on the new marks.
-      for (RobotId w : waiting)
-        if (!admitted_[w] && in_the_way(ctx.robots[w])) admit(ctx.robots[w], kInTheWay);
+      for (RobotId w : waiting) {
+        const planning::RobotView& h = ctx.robots[w];
+        if (admitted_[w] || !in_the_way(h)) continue;
+        // It may step deeper into its row, ahead of the admitted robots going in, instead.
+        if (step_deeper && step_deeper_target(h.at, deeper_, at_node_, on_way_) != kNoNode)
+          continue;
+        admit(h, kInTheWay);
+      }
     }
     // With count_in_way the cap bounds every robot pursuing a task (the fleet in the corridor
     // system), those admitted for standing in the way too; at least kMinByAge are admitted by
@@ -96,30 +105,34 @@ void CorridorAdmission::update(const planning::PlanningContext& ctx, int cap, co
     admit(ctx.robots[waiting[next]], kByAge);
   }
   for (RobotId w : waiting) held_[w] = !admitted_[w];
-  place_held(ctx, hold_out);
+  place_held(ctx, hold_out, step_deeper);
   way_mark_.assign(on_way_.begin(), on_way_.end());
   for (NodeId v : marked_) on_way_[v] = 0;
   marked_.clear();
 }
 
-void CorridorAdmission::place_held(const planning::PlanningContext& ctx, bool hold_out) {
-  const map::Map& m = *ctx.map;
-  if (dead_for_ != &m) {
-    // Dead-end rows: each node's next node towards the dead end.
-    dead_for_ = &m;
-    places_ = HoldPlaces(m);
-    deeper_.assign(m.node_count(), -1);
-    for (const map::Corridor& k : m.corridors()) {
-      if (!k.dead_end_row()) continue;
-      const bool dead_b = k.dead_at_b();
-      for (std::size_t i = 0; i + 1 < k.nodes.size(); ++i) {
-        if (dead_b)
-          deeper_[k.nodes[i]] = static_cast<int>(k.nodes[i + 1]);
-        else
-          deeper_[k.nodes[i + 1]] = static_cast<int>(k.nodes[i]);
-      }
+void CorridorAdmission::learn_map(const map::Map& m) {
+  if (dead_for_ == &m) return;
+  // Dead-end rows: each node's next node towards the dead end.
+  dead_for_ = &m;
+  places_ = HoldPlaces(m);
+  deeper_.assign(m.node_count(), -1);
+  for (const map::Corridor& k : m.corridors()) {
+    if (!k.dead_end_row()) continue;
+    const bool dead_b = k.dead_at_b();
+    for (std::size_t i = 0; i + 1 < k.nodes.size(); ++i) {
+      if (dead_b)
+        deeper_[k.nodes[i]] = static_cast<int>(k.nodes[i + 1]);
+      else
+        deeper_[k.nodes[i + 1]] = static_cast<int>(k.nodes[i]);
     }
   }
+}
+
+void CorridorAdmission::place_held(const planning::PlanningContext& ctx, bool hold_out,
+                                   bool step_deeper) {
+  const map::Map& m = *ctx.map;
+  learn_map(m);
   at_node_.assign(m.node_count(), kNoRobot);
   for (const planning::RobotView& r : ctx.robots) {
     at_node_[r.at] = r.id;
@@ -142,7 +155,16 @@ void CorridorAdmission::place_held(const planning::PlanningContext& ctx, bool ho
     }
   }
   for (const planning::RobotView& r : ctx.robots) {
-    if (!held_[r.id] || r.moving() || hold_at_[r.id] != kNoNode) continue;
+    if (!held_[r.id] || hold_at_[r.id] != kNoNode) continue;
+    if (step_deeper && (on_way_[r.at] || (r.moving() && on_way_[r.leaving]))) {
+      const NodeId t = step_deeper_target(r.at, deeper_, at_node_, on_way_);
+      if (t != kNoNode) {
+        hold_at_[r.id] = t;
+        at_node_[t] = r.id;
+      }
+      continue;
+    }
+    if (r.moving()) continue;
     NodeId v = r.at;
     for (int d = deeper_[v]; d >= 0; d = deeper_[v]) {
       const auto next = static_cast<NodeId>(d);
