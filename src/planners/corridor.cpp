@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mrpp/planners/corridor_metered_holds.hpp"
 #include "mrpp/planners/corridor_time_windows.hpp"
 
 namespace mrpp::planners {
@@ -282,6 +283,8 @@ bool CorridorPlanner::screen(const planning::PlanningContext& ctx,
     cap_ = opt_.admit_cap != 0 ? opt_.admit_cap : CorridorAdmission::derived_cap(*ctx.map);
     cap_for_ = ctx.map;
     if (base_stall_s_ < 0) base_stall_s_ = stall_timeout();
+    if (base_hold_s_ < 0) base_hold_s_ = hold_max();
+    set_hold_max(metered_hold_max_s(cap_ >= 0, base_hold_s_, opt_.metered_hold_max_s));
     set_stall_timeout(opt_.stall_from_corridors
                           ? std::max(base_stall_s_, longest_through_corridor_drive_s(*ctx.map))
                           : base_stall_s_);
@@ -406,6 +409,11 @@ planning::PlannerInfo corridor_planner_info() {
           "a held robot in a dead-end row on an admitted robot's way into that row drives deeper "
           "ahead of it and stays held, where there is room beyond the way (false: it is admitted "
           "and comes out)")
+      .declare_double(
+          "metered_hold_max_s", &O::metered_hold_max_s,
+          "on maps the admission meters, a robot sent aside by deferral holds its side node at "
+          "most this long, s, whatever hold_max_s (0: hold_max_s)",
+          0.0)
       .declare_double(
           "pass_slack_m", &O::pass_slack_m,
           "a robot standing on a branching node a few nodes ahead is driven round when that costs "

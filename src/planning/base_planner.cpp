@@ -20,6 +20,12 @@ void BasePlanner::set_stall_timeout(double s) {
 double BasePlanner::stall_timeout() const {
   return s_->deferral.stall_timeout();
 }
+void BasePlanner::set_hold_max(double s) {
+  s_->deferral.set_hold_max(s);
+}
+double BasePlanner::hold_max() const {
+  return s_->deferral.hold_max();
+}
 BasePlanner::~BasePlanner() = default;
 
 std::size_t BasePlanner::reused_filtered_routes() const {

@@ -168,6 +168,9 @@ struct CorridorOptions {
   /// A held robot in a dead-end row on an admitted robot's way into that row steps deeper ahead of
   /// it, staying held, instead of being admitted to come out head on (corridor_step_deeper.hpp).
   bool step_deeper = false;
+  /// On maps the admission meters, a robot deferral sends aside holds its side node at most this
+  /// long (s), whatever deferral's hold_max_s (corridor_metered_holds.hpp); <= 0: deferral's.
+  double metered_hold_max_s = 20.0;
   /// Time window (s): a robot reserves its way, and asks for the corridors on it, only as far as
   /// it drives within this many seconds (corridor_time_windows.hpp); <= 0: its whole free way.
   double horizon_s = 30.0;
@@ -203,6 +206,8 @@ class CorridorPlanner final : public planning::BasePlanner {
     cap_for_ = nullptr;
   }
 
+  /// For tests: deferral's hold_max_s as the last instance set it (corridor_metered_holds.hpp).
+  double deferral_hold_max() const { return hold_max(); }
   /// For tests: the safety model as the last instance left it.
   const CorridorSafety& safety() const { return safety_; }
   const CorridorTable& table() const { return table_; }
@@ -237,6 +242,7 @@ class CorridorPlanner final : public planning::BasePlanner {
   CorridorOptions opt_;
   CorridorAdmission admission_;
   const map::Map* cap_for_ = nullptr;
+  double base_hold_s_ = -1.0;   // deferral's hold_max_s as configured
   double base_stall_s_ = -1.0;  // the stall timeout as configured (before the map raises it)
   int cap_ = -1;
   CorridorTable table_;

@@ -75,6 +75,9 @@ class BasePlanner : public Planner {
   /// from the map.
   void set_stall_timeout(double s);
   double stall_timeout() const;
+  /// Deferral's hold_max_s (the longest a robot sent aside holds its side node).
+  void set_hold_max(double s);
+  double hold_max() const;
 
   /// Sizes the buffers for this map and fleet and records who holds what (called by plan()).
   void begin_instance(const PlanningContext& ctx);

@@ -146,6 +146,8 @@ class DeferralResolver {
   /// A planner that knows its map's waits are longer (a convoy clearing a long row) raises it.
   void set_stall_timeout(double s) { params_.stall_timeout_s = s; }
   double stall_timeout() const { return params_.stall_timeout_s; }
+  void set_hold_max(double s) { params_.hold_max_s = s; }
+  double hold_max() const { return params_.hold_max_s; }
 
  private:
   struct Priority {
