@@ -25,6 +25,8 @@ class HoldPlaces {
   bool in_dead_end(NodeId v) const { return v < dead_.size() && dead_[v] != 0; }
   /// The next node of v's dead-end row towards its dead end (kNoNode: none, or v in no row).
   NodeId deeper(NodeId v) const { return v < deeper_.size() ? deeper_[v] : kNoNode; }
+  /// deeper() for every node, indexed by node id.
+  const std::vector<NodeId>& deeper_nodes() const { return deeper_; }
   /// The nearest wide place from `from` (breadth-first over nodes `free(v)` allows, at most
   /// `max_nodes` visited), kNoNode if none.
   template <class Free>
