@@ -144,14 +144,16 @@ class Tmap2Reader {
     if (list->is_null() || list->items().empty()) fail(list->line, "the map has no nodes");
 
     Collected c;
+    // The entries take() read out are already in place; the others are read here.
     std::vector<PendingNode>& nodes = c.nodes;
-    nodes.reserve(list->items().size());  // never grown again: the index keys stay valid
+    nodes = std::move(streamed_);
+    nodes.resize(list->items().size());  // never resized again: the index keys stay valid
     std::unordered_map<std::string_view, std::size_t>& index = c.index;
     index.reserve(list->items().size());
     for (std::size_t i = 0; i < list->items().size(); ++i) {
       const YamlNode* item = list->items()[i];
-      nodes.push_back(item == nullptr ? std::move(streamed_[i]) : read_node(item, i));
-      const PendingNode& n = nodes.back();
+      if (item != nullptr) nodes[i] = read_node(item, i);
+      const PendingNode& n = nodes[i];
       const auto [it, fresh] = index.emplace(n.name, i);
       if (!fresh) {
         fail(n.line, fmt::format("duplicate node name {} (first defined at line {})", q(n.name),
@@ -163,17 +165,19 @@ class Tmap2Reader {
     return c;
   }
 
+  /// Builds the map, emptying `c` as it goes: each node's edges are freed once the builder has
+  /// them, and the rest before the builder derives the map (the records were as large as the
+  /// map itself at the peak).
   map::Map build(Collected& c) const {
     std::vector<PendingNode>& nodes = c.nodes;
     const std::unordered_map<std::string_view, std::size_t>& index = c.index;
-    const std::string& name = c.name;
     map::MapBuilder builder(source_);
     // A map without a name is named after its file, whose path need not be UTF-8.
-    builder.set_name(name.empty() ? text::to_valid_utf8(source_) : name);
+    builder.set_name(c.name.empty() ? text::to_valid_utf8(source_) : std::move(c.name));
     builder.set_default_max_speed(options_.default_max_speed);
-    for (const PendingNode& n : nodes) builder.add_node(std::string(n.name), n.x, n.y, n.tags);
 
-    // Checked here rather than left to MapBuilder so that the message can give the line.
+    // Checked here rather than left to MapBuilder so that the message can give the line. The
+    // builder takes edges before the nodes they name, so the names can be moved into it after.
     std::unordered_set<std::uint64_t> seen;
     std::size_t restriction_bytes = 0;
     for (std::size_t from = 0; from < nodes.size(); ++from) {
@@ -203,9 +207,15 @@ class Tmap2Reader {
                                    "(node restrictions are copied to every edge into the node)",
                                    restriction_budget_));
         }
-        builder.add_edge(std::string(n.name), std::string(e.to), std::move(e.spec));
+        builder.add_edge(n.name, std::move(e.to), std::move(e.spec));
       }
+      std::vector<PendingEdge>().swap(n.edges);
     }
+    c.index = {};  // its keys view the names moved out below
+    for (PendingNode& n : nodes) {
+      builder.add_node(std::move(n.name), n.x, n.y, std::move(n.tags));
+    }
+    c = {};
     return std::move(builder).build();
   }
 
@@ -568,22 +578,25 @@ std::string tmap2_text(const map::Map& m) {
 
 namespace {
 
-// `owned_text`, if given, holds yaml_text and is freed once the map's contents are read out.
+// `file`, if given, holds yaml_text: the pages each pass has gone through are given back as it
+// goes, and the whole text is freed once the map's contents are read out.
 map::Map parse_tmap2_text(std::string_view yaml_text, const std::string& source_name,
-                          const Tmap2Options& options, std::string* owned_text) {
+                          const Tmap2Options& options, detail::FileText* file) {
   if (!(options.default_max_speed > 0.0) || !std::isfinite(options.default_max_speed)) {
     throw ConfigError(
         fmt::format("default max speed must be a positive, finite speed in m/s, got {}",
                     options.default_max_speed));
   }
-  detail::check_text(yaml_text, source_name);
+  detail::ReadProgress progress;
+  if (file != nullptr) progress = [file](const char* p) { file->release_before(p); };
+  detail::check_text(yaml_text, source_name, progress);
   Tmap2Reader reader(source_name, options, yaml_text.size());
   const detail::ItemSink sink = [&reader](const YamlNode* item, std::size_t i) {
     return reader.take(item, i);
   };
   std::unique_ptr<detail::YamlDoc> doc;
   try {
-    if (options.fast_reader) doc = detail::parse_yaml_fast(yaml_text, sink);
+    if (options.fast_reader) doc = detail::parse_yaml_fast(yaml_text, sink, progress);
   } catch (const std::length_error& e) {
     throw MapError(source_name, e.what());
   }
@@ -607,10 +620,7 @@ map::Map parse_tmap2_text(std::string_view yaml_text, const std::string& source_
   }
   Tmap2Reader::Collected collected = reader.collect(doc->root());
   doc.reset();
-  if (owned_text) {
-    owned_text->clear();
-    owned_text->shrink_to_fit();
-  }
+  if (file != nullptr) file->close();
   return reader.build(collected);
 }
 
@@ -622,8 +632,8 @@ map::Map parse_tmap2(std::string_view yaml_text, const std::string& source_name,
 }
 
 map::Map read_tmap2(const std::filesystem::path& file, const Tmap2Options& options) {
-  std::string text = detail::read_text_file(file);
-  return parse_tmap2_text(text, file.string(), options, &text);
+  detail::FileText text(file);
+  return parse_tmap2_text(text.text(), file.string(), options, &text);
 }
 
 void write_tmap2(const map::Map& m, std::ostream& out) {

@@ -143,17 +143,18 @@ std::size_t merge_budget(std::size_t text_bytes) {
 
 class FastParser {
  public:
-  FastParser(std::string_view text, YamlDoc& doc, const ItemSink& sink)
+  FastParser(std::string_view text, YamlDoc& doc, const ItemSink& sink,
+             const ReadProgress& progress)
       : doc_(doc), sink_(sink), merge_budget_(merge_budget(text.size())) {
     if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
     // Every line is checked before anything is parsed, so that text outside the subset goes
     // to yaml-cpp whatever the parse would have met first; then the lines are read again one
     // at a time as the parse goes (a table of them was a large part of the peak memory).
-    LineReader check(text);
+    LineReader check(text, &progress);
     Line scratch{};
     while (check.next(scratch)) {
     }
-    lines_ = LineReader(text);
+    lines_ = LineReader(text, &progress);
     has_line_ = lines_.next(line_);
   }
 
@@ -175,10 +176,17 @@ class FastParser {
   // streams are left to yaml-cpp.
   class LineReader {
    public:
-    explicit LineReader(std::string_view text = {}) : rest_(text) {}
+    explicit LineReader(std::string_view text = {}, const ReadProgress* progress = nullptr)
+        : rest_(text), progress_(progress && *progress ? progress : nullptr) {
+      if (progress_) report_at_ = rest_.data() + std::min(kProgressBytes, rest_.size());
+    }
     /// The next logical line into `out`; false at the end of the text.
     bool next(Line& out) {
       while (!rest_.empty()) {
+        if (progress_ && rest_.data() >= report_at_) {
+          (*progress_)(rest_.data());
+          report_at_ = rest_.data() + std::min(kProgressBytes, rest_.size());
+        }
         std::size_t end = rest_.find('\n');
         std::string_view line = rest_.substr(0, end);
         rest_ = end == std::string_view::npos ? std::string_view{} : rest_.substr(end + 1);
@@ -215,7 +223,10 @@ class FastParser {
     }
 
    private:
+    static constexpr std::size_t kProgressBytes = std::size_t{1} << 20;
     std::string_view rest_;
+    const ReadProgress* progress_ = nullptr;
+    const char* report_at_ = nullptr;  // where progress_ is told next
     int number_ = 0;
     bool ended_ = false;
     bool any_ = false;  // a logical line was given
@@ -811,10 +822,11 @@ YamlNode* convert(const YAML::Node& n, YamlDoc& doc, int depth, std::size_t& bud
 
 }  // namespace
 
-std::unique_ptr<YamlDoc> parse_yaml_fast(std::string_view text, const ItemSink& sink) {
+std::unique_ptr<YamlDoc> parse_yaml_fast(std::string_view text, const ItemSink& sink,
+                                         const ReadProgress& progress) {
   auto doc = std::make_unique<YamlDoc>();
   try {
-    FastParser parser(text, *doc, sink);
+    FastParser parser(text, *doc, sink, progress);
     doc->set_root(parser.run());
   } catch (const Unsupported&) {
     return nullptr;

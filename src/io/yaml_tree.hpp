@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "io/text_file.hpp"
+
 namespace mrpp::io::detail {
 
 struct YamlNode {
@@ -98,8 +100,10 @@ using ItemSink = std::function<bool(const YamlNode* item, std::size_t index)>;
 
 /// Fast reader for block-style YAML (see above). Returns nullptr when the text is outside the
 /// supported subset or is malformed. Throws std::length_error when merge keys expand past their
-/// budget (map/limits.hpp), and what `sink` throws; never throws otherwise.
-std::unique_ptr<YamlDoc> parse_yaml_fast(std::string_view text, const ItemSink& sink = {});
+/// budget (map/limits.hpp), and what `sink` throws; never throws otherwise. `progress` is told
+/// how far each of its two passes through the text has come, about every megabyte.
+std::unique_ptr<YamlDoc> parse_yaml_fast(std::string_view text, const ItemSink& sink = {},
+                                         const ReadProgress& progress = {});
 
 /// Reads any YAML with yaml-cpp. Throws YAML::Exception (with its mark) on malformed text, and
 /// std::length_error if aliases expand to more than `max_nodes` nodes: the cap bounds the memory

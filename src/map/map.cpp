@@ -208,7 +208,7 @@ Map MapBuilder::build() && {
   }
   std::unordered_set<std::uint64_t> seen_edges;
   m.edges_.reserve(edges_.size());
-  for (const PendingEdge& pe : edges_) {
+  for (PendingEdge& pe : edges_) {
     const std::string label =
         fmt::format("edge {} -> {}", text::one_line(pe.from, 60), text::one_line(pe.to, 60));
     auto f = ids.find(pe.from);
@@ -234,10 +234,15 @@ Map MapBuilder::build() && {
     e.envelope_width = pe.spec.envelope_width;
     if (std::isnan(e.envelope_width) || e.envelope_width <= 0.0)
       fail(fmt::format("{}: envelope width must be positive, got {}", label, e.envelope_width));
-    e.action = pe.spec.action;
-    e.restriction = pe.spec.restriction.empty() ? "True" : pe.spec.restriction;
+    e.action = std::move(pe.spec.action);
+    e.restriction = pe.spec.restriction.empty() ? "True" : std::move(pe.spec.restriction);
     m.edges_.push_back(std::move(e));
   }
+  // Freed before the map derives its indexes: for a large map they are a good part of the peak
+  // memory of loading it.
+  ids = {};
+  seen_edges = {};
+  edges_ = {};
   m.nodes_ = std::move(nodes_);
   try {
     m.derive();
