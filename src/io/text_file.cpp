@@ -31,21 +31,27 @@ std::string read_text_file(const std::filesystem::path& file) {
 }
 
 FileText::FileText(const std::filesystem::path& file) {
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
-  if (fd >= 0) {
-    struct stat st {};
-    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 &&
-        static_cast<std::uint64_t>(st.st_size) <= files::kMaxInputBytes) {
-      const auto bytes = static_cast<std::size_t>(st.st_size);
-      void* p = ::mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE, fd, 0);
-      if (p != MAP_FAILED) {
-        mapped_ = p;
-        mapped_bytes_ = bytes;
-        ::madvise(p, bytes, MADV_SEQUENTIAL);
-        text_ = std::string_view(static_cast<const char*>(p), bytes);
+  // Only a regular file is opened here: opening a pipe twice would lose what its writer sent.
+  struct stat st {};
+  const auto mappable = [&st] {
+    return S_ISREG(st.st_mode) && st.st_size > 0 &&
+           static_cast<std::uint64_t>(st.st_size) <= files::kMaxInputBytes;
+  };
+  if (::stat(file.c_str(), &st) == 0 && mappable()) {
+    const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+    if (fd >= 0) {
+      if (::fstat(fd, &st) == 0 && mappable()) {
+        const auto bytes = static_cast<std::size_t>(st.st_size);
+        void* p = ::mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE, fd, 0);
+        if (p != MAP_FAILED) {
+          mapped_ = p;
+          mapped_bytes_ = bytes;
+          ::madvise(p, bytes, MADV_SEQUENTIAL);
+          text_ = std::string_view(static_cast<const char*>(p), bytes);
+        }
       }
+      ::close(fd);
     }
-    ::close(fd);
   }
   // Everything the mapping does not cover, errors included, the way every other file is read.
   if (mapped_ == nullptr) {
