@@ -137,6 +137,12 @@ if(MRPP_BUILD_TESTS)
                    -DEXPECTED_VERSION=${PROJECT_VERSION}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.cmake)
   set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)
+
+  # scripts/scale.sh on its smallest rung only, and its refusals (about a second).
+  add_test(NAME scale_script_smoke
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/scale_smoke.sh
+                   $<TARGET_FILE:mrpp> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(scale_script_smoke PROPERTIES LABELS script TIMEOUT 120)
   # --- end of replay viewer browser test ---------------------------------------------------------
 endif()
 
