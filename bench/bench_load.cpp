@@ -5,6 +5,9 @@
 //
 //   build/bench_load --benchmark_min_time=0.2
 //
+// BM_load_file/<farm>: the generated farms again, read from a file (read_tmap2) instead of from
+// text in memory (parse_tmap2).
+//
 // Files: the two real maps, generated polytunnel farms of 1 to 64 tunnels (so a size ladder:
 // the ns/B of a linear loader stays flat), and the bombs: a deeply nested restriction, merge keys
 // doubling over 40 levels, 40 stacked copies of one row, 120 copies of the default farm (98 MB).
@@ -113,6 +116,36 @@ void load(benchmark::State& state, const std::string& text, bool expect_refusal)
   state.counters["peak_B/B"] = static_cast<double>(peak) / bytes;
 }
 
+// The same text read from a file (read_tmap2: the file is mapped and each pass gives back the
+// pages behind it). peak_B/B counts the heap only; the file's pages are not heap, and the peak
+// resident memory of a whole load is measured with /usr/bin/time (docs/map-format.md).
+void load_file(benchmark::State& state, const std::string& name, const std::string& text) {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / fmt::format("mrpp_bench_load_{}.tmap2", name);
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << text;
+  }
+  std::size_t peak = 0;
+  for (auto _ : state) {
+    const std::size_t base = g_in_use.load();
+    g_peak.store(base);
+    try {
+      benchmark::DoNotOptimize(mrpp::io::read_tmap2(file));
+    } catch (const mrpp::MapError&) {
+      state.SkipWithError("a map was refused");
+    }
+    peak = std::max(peak, g_peak.load() - base);
+  }
+  std::filesystem::remove(file);
+  const double bytes = static_cast<double>(text.size());
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
+  state.counters["file_MB"] = bytes / 1e6;
+  state.counters["time/B"] = benchmark::Counter(
+      bytes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["peak_B/B"] = static_cast<double>(peak) / bytes;
+}
+
 void register_all() {
   const std::filesystem::path maps = std::filesystem::path(MRPP_DATA_DIR) / "maps";
   struct File {
@@ -132,6 +165,12 @@ void register_all() {
   for (const File& f : files) {
     benchmark::RegisterBenchmark(("BM_load/" + f.name).c_str(), [&f](benchmark::State& s) {
       load(s, f.text, f.bomb);
+    })->Unit(benchmark::kMillisecond);
+  }
+  for (const File& f : files) {
+    if (f.bomb || f.name.rfind("farm_", 0) != 0) continue;
+    benchmark::RegisterBenchmark(("BM_load_file/" + f.name).c_str(), [&f](benchmark::State& s) {
+      load_file(s, f.name, f.text);
     })->Unit(benchmark::kMillisecond);
   }
 }
