@@ -444,7 +444,7 @@ class Tmap2Reader {
   const std::string& source_;
   const Tmap2Options& options_;
   std::size_t restriction_budget_;
-  // Backing store for edge ids made up for edges without one (a deque: stable addresses).
+  // Restriction expressions already parsed (a map repeats a handful of them many times).
   mutable std::unordered_set<std::string> checked_restrictions_;
 };
 
