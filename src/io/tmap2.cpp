@@ -211,7 +211,7 @@ class Tmap2Reader {
       }
       std::vector<PendingEdge>().swap(n.edges);
     }
-    c.index = {};  // its keys view the names moved out below
+    c.index = decltype(c.index)();  // its keys view the names moved out below
     for (PendingNode& n : nodes) {
       builder.add_node(std::move(n.name), n.x, n.y, std::move(n.tags));
     }

@@ -240,9 +240,10 @@ Map MapBuilder::build() && {
   }
   // Freed before the map derives its indexes: for a large map they are a good part of the peak
   // memory of loading it.
-  ids = {};
-  seen_edges = {};
-  edges_ = {};
+  // (Assigning {} would keep the storage: that is clear(), not a fresh container.)
+  ids = decltype(ids)();
+  seen_edges = decltype(seen_edges)();
+  edges_ = decltype(edges_)();
   m.nodes_ = std::move(nodes_);
   try {
     m.derive();
