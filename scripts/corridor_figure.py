@@ -24,6 +24,9 @@ def main(argv):
     out, paths = argv[1], [p for p in argv[2:] if not p.startswith("--")]
     every = "--all-planners" in argv
     fig, ax = plt.subplots(figsize=(8, 5))
+    # Ten colours repeat from the eleventh line on: a marker of its own keeps each line apart.
+    markers = "osD^vP*Xhp<>"
+    drawn = 0
     for path in paths:
         try:
             rows = list(csv.DictReader(open(path)))
@@ -41,7 +44,8 @@ def main(argv):
             fleets = sorted(f for p, f in tp if p == planner)
             means = [statistics.mean(tp[(planner, f)]) / hours for f in fleets]
             label = rows[0]["map"] if planner == "corridor" else f"{rows[0]['map']} ({planner})"
-            (line,) = ax.plot(fleets, means, marker="o", label=label)
+            (line,) = ax.plot(fleets, means, marker=markers[drawn % len(markers)], label=label)
+            drawn += 1
             if planner == "corridor":
                 best = [max(means[: i + 1]) * 0.97 for i in range(len(means))]
                 ax.plot(fleets, best, linestyle=":", color=line.get_color(), linewidth=1)
