@@ -94,6 +94,17 @@ std::string stacked_farms(int copies) {
   return text;
 }
 
+// Bytes per second, file size, seconds per byte and peak heap per byte of one benchmark.
+void report_load(benchmark::State& state, std::size_t text_bytes, std::size_t peak) {
+  const double bytes = static_cast<double>(text_bytes);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text_bytes));
+  state.counters["file_MB"] = bytes / 1e6;
+  // Seconds of wall time per byte of file (printed as e.g. "9.5n": 9.5 ns per byte).
+  state.counters["time/B"] = benchmark::Counter(
+      bytes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["peak_B/B"] = static_cast<double>(peak) / bytes;
+}
+
 void load(benchmark::State& state, const std::string& text, bool expect_refusal) {
   std::size_t peak = 0;
   for (auto _ : state) {
@@ -107,13 +118,7 @@ void load(benchmark::State& state, const std::string& text, bool expect_refusal)
     }
     peak = std::max(peak, g_peak.load() - base);
   }
-  const double bytes = static_cast<double>(text.size());
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
-  state.counters["file_MB"] = bytes / 1e6;
-  // Seconds of wall time per byte of file (printed as e.g. "9.5n": 9.5 ns per byte).
-  state.counters["time/B"] = benchmark::Counter(
-      bytes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["peak_B/B"] = static_cast<double>(peak) / bytes;
+  report_load(state, text.size(), peak);
 }
 
 // The same text read from a file (read_tmap2: the file is mapped and each pass gives back the
@@ -138,12 +143,7 @@ void load_file(benchmark::State& state, const std::string& name, const std::stri
     peak = std::max(peak, g_peak.load() - base);
   }
   std::filesystem::remove(file);
-  const double bytes = static_cast<double>(text.size());
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
-  state.counters["file_MB"] = bytes / 1e6;
-  state.counters["time/B"] = benchmark::Counter(
-      bytes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["peak_B/B"] = static_cast<double>(peak) / bytes;
+  report_load(state, text.size(), peak);
 }
 
 void register_all() {

@@ -16,24 +16,9 @@ using namespace mrpp::test::scene_names;  // NOLINT(google-build-using-namespace
 using mrpp::planning::DeadlockKind;
 using mrpp::planning::DeferralResolver;
 using mrpp::planning::DeferralResult;
+using mrpp::test::kHeadlandAndDeadEndRow;
 using mrpp::test::ResolverScene;
 using Texts = std::vector<std::string>;
-
-// A headland h1 h2 h3 with a dead-end row d1..d5 off h2: 5 m a column, 2 m a line (4 m a row
-// step).
-const char* const kRow = R"(
-h1---h2---h3
-     |
-     d1
-     |
-     d2
-     |
-     d3
-     |
-     d4
-     |
-     d5
-)";
 
 DeferralParams never_deeper(double penalty_m) {
   DeferralParams p;
@@ -55,7 +40,7 @@ DeferralResult cycle(double penalty_m, ResolverScene& s) {
 }
 
 TEST(DeferralDeeper, ANearDeeperNodeIsTakenPastThePenalty) {
-  ResolverScene s(kRow);
+  ResolverScene s(kHeadlandAndDeadEndRow);
   const DeferralResult r = cycle(4.0, s);
   ASSERT_EQ(r.deadlocks.size(), 1u);
   EXPECT_EQ(r.deadlocks[0].kind, DeadlockKind::kCycle);
@@ -63,18 +48,18 @@ TEST(DeferralDeeper, ANearDeeperNodeIsTakenPastThePenalty) {
 }
 
 TEST(DeferralDeeper, WithoutThePenaltyNeverDeeperSendsTheOtherOut) {
-  ResolverScene s(kRow);
+  ResolverScene s(kHeadlandAndDeadEndRow);
   EXPECT_EQ(s.deferrals(cycle(0.0, s)), (Texts{"Y->h3"}));
 }
 
 TEST(DeferralDeeper, ADeeperNodeNotNearEnoughIsNotTaken) {
-  ResolverScene s(kRow);
+  ResolverScene s(kHeadlandAndDeadEndRow);
   EXPECT_EQ(s.deferrals(cycle(6.0, s)), (Texts{"Y->h3"}));
 }
 
 // Never deeper off: the penalty changes nothing, the nearest side node wins (X -> d5).
 TEST(DeferralDeeper, ThePenaltyAppliesOnlyWithNeverDeeper) {
-  ResolverScene s(kRow);
+  ResolverScene s(kHeadlandAndDeadEndRow);
   s.add({.name = "X", .at = "d3", .goal = "h1"});
   s.add({.name = "Y", .at = "d2", .goal = "d4"});
   DeferralParams p;

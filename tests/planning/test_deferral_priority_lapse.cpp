@@ -15,22 +15,9 @@ using namespace mrpp::test::scene_names;  // NOLINT(google-build-using-namespace
 using mrpp::planning::DeadlockKind;
 using mrpp::planning::DeferralResolver;
 using mrpp::planning::DeferralResult;
+using mrpp::test::kHeadlandAndDeadEndRow;
 using mrpp::test::ResolverScene;
 using Texts = std::vector<std::string>;
-
-const char* const kRow = R"(
-h1---h2---h3
-     |
-     d1
-     |
-     d2
-     |
-     d3
-     |
-     d4
-     |
-     d5
-)";
 
 /// The robots routed first (prioritised or deferred), by name.
 Texts routed_first(const ResolverScene& s, const DeferralResult& r) {
@@ -59,7 +46,7 @@ DeferralResult after_a_minute(double lapse_s, ResolverScene& s) {
 }
 
 TEST(PriorityLapse, PassesToTheNextCandidateWhenItsRobotHasNotMoved) {
-  ResolverScene s(kRow);
+  ResolverScene s(kHeadlandAndDeadEndRow);
   const DeferralResult r = after_a_minute(60.0, s);
   ASSERT_EQ(r.prioritised.size(), 1u);
   EXPECT_EQ(s.robot_name(r.prioritised[0]), "B");
@@ -69,7 +56,7 @@ TEST(PriorityLapse, PassesToTheNextCandidateWhenItsRobotHasNotMoved) {
 }
 
 TEST(PriorityLapse, WithoutItTheFirstRobotKeepsPriority) {
-  ResolverScene s(kRow);
+  ResolverScene s(kHeadlandAndDeadEndRow);
   const DeferralResult r = after_a_minute(0.0, s);
   EXPECT_TRUE(r.prioritised.empty());
   EXPECT_EQ(routed_first(s, r), (Texts{"A"}));
@@ -78,7 +65,7 @@ TEST(PriorityLapse, WithoutItTheFirstRobotKeepsPriority) {
 // A robot that moves keeps its priority: A drove to h2 at 120 s, so at 130 s it has stood still
 // for only 10 s.
 TEST(PriorityLapse, ARobotThatMovesKeepsIt) {
-  ResolverScene s(kRow);
+  ResolverScene s(kHeadlandAndDeadEndRow);
   const RobotId a = s.add({.name = "A", .at = "h1", .goal = "h3", .idle_since = 0.0});
   s.add({.name = "B", .at = "d5", .goal = "d3", .idle_since = 5.0});
   DeferralParams p;

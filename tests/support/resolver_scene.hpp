@@ -52,4 +52,20 @@ class ResolverScene : public Scene {
   std::vector<std::vector<NodeId>> routes_;
 };
 
+/// A headland h1 h2 h3 with a dead-end row d1..d5 off h2: 5 m a column, 2 m a line (4 m a row
+/// step). The map of the never-deeper and priority-lapse cases.
+inline const char* const kHeadlandAndDeadEndRow = R"(
+h1---h2---h3
+     |
+     d1
+     |
+     d2
+     |
+     d3
+     |
+     d4
+     |
+     d5
+)";
+
 }  // namespace mrpp::test
