@@ -64,17 +64,7 @@ void disarm_removal(int slot) {
 }
 
 extern "C" void remove_temporaries_and_die(int sig) {
-  for (int pass = 0; pass < 2; ++pass) {  // files first, then the (now empty) folders
-    for (Slot& s : g_slots) {
-      if (s.state.load() == 2 && s.is_dir == (pass == 1)) {
-        if (s.is_dir) {
-          ::rmdir(s.path);
-        } else {
-          ::unlink(s.path);
-        }
-      }
-    }
-  }
+  remove_temporaries_in_progress();
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -636,6 +626,20 @@ ProcessResult ChildProcess::wait() {
 ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options) {
   ChildProcess child(argv, options);
   return child.wait();
+}
+
+void remove_temporaries_in_progress() {
+  for (int pass = 0; pass < 2; ++pass) {  // files first, then the (now empty) folders
+    for (Slot& s : g_slots) {
+      if (s.state.load() == 2 && s.is_dir == (pass == 1)) {
+        if (s.is_dir) {
+          ::rmdir(s.path);
+        } else {
+          ::unlink(s.path);
+        }
+      }
+    }
+  }
 }
 
 void install_signal_cleanup() {

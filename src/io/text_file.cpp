@@ -2,12 +2,15 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <signal.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
+#include <cstring>
 
 #include "mrpp/core/error.hpp"
 #include "mrpp/core/text.hpp"
@@ -19,6 +22,62 @@ namespace {
 
 // How much text a reader goes through between two progress reports.
 constexpr std::size_t kProgressBytes = std::size_t{1} << 20;
+
+// A mapped file cut short by another program while it is read faults (SIGBUS) on the pages past
+// its new end. Instead of a crash: one error line naming the file, exit status 2, nothing
+// written, as for any bad map. Faults elsewhere go to the handler that was there before.
+std::atomic<const char*> g_mapped_base{nullptr};
+std::atomic<std::size_t> g_mapped_bytes{0};
+char g_mapped_name[512];
+std::size_t g_mapped_name_length = 0;
+struct sigaction g_previous_bus_action {};
+
+void write_all(const char* text, std::size_t length) {
+  while (length > 0) {
+    const ssize_t n = ::write(STDERR_FILENO, text, length);
+    if (n <= 0) return;
+    text += n;
+    length -= static_cast<std::size_t>(n);
+  }
+}
+
+extern "C" void on_bus_error(int, siginfo_t* info, void*) {
+  const char* base = g_mapped_base.load();
+  const auto* at = static_cast<const char*>(info->si_addr);
+  if (base != nullptr && at >= base && at < base + g_mapped_bytes.load()) {
+    static const char kPrefix[] = "mrpp: ";
+    static const char kReason[] = ": map file cut short by another program while it was read\n";
+    write_all(kPrefix, sizeof kPrefix - 1);
+    write_all(g_mapped_name, g_mapped_name_length);
+    write_all(kReason, sizeof kReason - 1);
+    files::remove_temporaries_in_progress();  // nothing half-written is left behind
+    ::_exit(2);
+  }
+  // Not a fault in the mapped text: the previous action takes it when the access is retried.
+  ::sigaction(SIGBUS, &g_previous_bus_action, nullptr);
+}
+
+void watch_mapping(const char* base, std::size_t bytes, const std::filesystem::path& file) {
+  static const bool installed = [] {
+    struct sigaction action {};
+    action.sa_sigaction = on_bus_error;
+    action.sa_flags = SA_SIGINFO;
+    sigemptyset(&action.sa_mask);
+    return ::sigaction(SIGBUS, &action, &g_previous_bus_action) == 0;
+  }();
+  if (!installed) return;
+  g_mapped_base.store(nullptr);
+  const std::string name = file.string();
+  g_mapped_name_length = std::min(name.size(), sizeof g_mapped_name);
+  std::memcpy(g_mapped_name, name.data(), g_mapped_name_length);
+  g_mapped_bytes.store(bytes);
+  g_mapped_base.store(base);
+}
+
+void unwatch_mapping(const char* base) {
+  const char* expected = base;
+  g_mapped_base.compare_exchange_strong(expected, nullptr);
+}
 
 }  // namespace
 
@@ -46,6 +105,7 @@ FileText::FileText(const std::filesystem::path& file) {
         if (p != MAP_FAILED) {
           mapped_ = p;
           mapped_bytes_ = bytes;
+          watch_mapping(static_cast<const char*>(p), bytes, file);
           ::madvise(p, bytes, MADV_SEQUENTIAL);
           text_ = std::string_view(static_cast<const char*>(p), bytes);
         }
@@ -79,7 +139,10 @@ void FileText::release_before(const char* p) {
 }
 
 void FileText::close() {
-  if (mapped_ != nullptr) ::munmap(mapped_, mapped_bytes_);
+  if (mapped_ != nullptr) {
+    unwatch_mapping(static_cast<const char*>(mapped_));
+    ::munmap(mapped_, mapped_bytes_);
+  }
   mapped_ = nullptr;
   mapped_bytes_ = released_ = 0;
   owned_.clear();

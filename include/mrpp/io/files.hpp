@@ -185,6 +185,10 @@ class ChildProcess {
   bool reaped_ = false;
 };
 
+/// Removes every temporary file and staging folder in progress; async-signal-safe, for handlers
+/// that end the process.
+void remove_temporaries_in_progress();
+
 /// Installs SIGINT, SIGTERM and SIGHUP handlers that remove every temporary file and staging
 /// folder in progress, then end the process by the same signal. Call once, early in main().
 void install_signal_cleanup();
